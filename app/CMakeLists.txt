@@ -8,12 +8,12 @@ if(NOT HYFLUME_GIT)
 endif()
 set(HYFLUME_VERSION_STRING "${PROJECT_VERSION}+${HYFLUME_GIT}")
 
-add_library(hyflume_caseio STATIC case_file.cc sph_case.cc solvers.cc)
+add_library(hyflume_caseio STATIC case_file.cc sph_case.cc csv_table.cc fnpt_case.cc solvers.cc)
 target_include_directories(hyflume_caseio PUBLIC ${HYFLUME_SOURCE_DIR})
-target_link_libraries(hyflume_caseio PUBLIC hyflume_sph nlohmann_json::nlohmann_json)
+target_link_libraries(hyflume_caseio PUBLIC hyflume_sph hyflume_fnpt nlohmann_json::nlohmann_json PRIVATE csv)
 hyflume_use_dealii(hyflume_caseio)
 
-add_library(hyflume_runtime STATIC run_output.cc snapshot_writer.cc progress.cc sph_runner.cc run_case.cc)
+add_library(hyflume_runtime STATIC run_output.cc snapshot_writer.cc progress.cc sph_runner.cc fnpt_runner.cc run_case.cc)
 target_include_directories(hyflume_runtime PUBLIC ${HYFLUME_SOURCE_DIR} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${MPI_C_INCLUDE_DIRS})
 target_compile_definitions(hyflume_runtime PRIVATE HYFLUME_VERSION="${HYFLUME_VERSION_STRING}")
 target_link_libraries(hyflume_runtime PUBLIC hyflume_caseio hyflume_sph nlohmann_json::nlohmann_json

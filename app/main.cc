@@ -6,12 +6,15 @@
 #include "app/case_file.h"
 #include "app/run_output.h"
 #include "app/sph_runner.h"
+#include "waves/analytic_waves.h"
 
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <memory>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -72,6 +75,28 @@ int main(int argc, char **argv)
 
   auto *list = app.add_subcommand("list", "List the bundled cases");
 
+  // Analytic references from waves/ as CSV time series at a point.
+  std::string ref_field;
+  double ref_L = 2, ref_d = 1, ref_a = 0.05, ref_omega = 1, ref_H = 0.1, ref_T = 2, ref_x = 0, ref_z = 0,
+         ref_x0 = 0, ref_tend = 10, ref_dt = 0.01;
+  int ref_modes = 50, ref_mode = 1;
+  auto *ref = app.add_subcommand("reference", "Print an analytic wave field at a point as CSV (t, eta, u, w, p)");
+  ref->add_option("field", ref_field, "sloshing | standing | airy | stokes2 | solitary")->required()
+    ->check(CLI::IsMember({"sloshing", "standing", "airy", "stokes2", "solitary"}));
+  ref->add_option("--length", ref_L, "tank length L [m] (sloshing, standing)");
+  ref->add_option("--depth", ref_d, "still-water depth d [m]");
+  ref->add_option("--amplitude", ref_a, "tank-motion amplitude (sloshing) or wave amplitude (standing) [m]");
+  ref->add_option("--omega", ref_omega, "tank-motion angular frequency [rad/s] (sloshing)");
+  ref->add_option("--modes", ref_modes, "modes of the sloshing series");
+  ref->add_option("--mode", ref_mode, "standing-wave mode");
+  ref->add_option("--height", ref_H, "wave height H [m] (airy, stokes2, solitary)");
+  ref->add_option("--period", ref_T, "wave period T [s] (airy, stokes2)");
+  ref->add_option("--x0", ref_x0, "initial crest position [m] (solitary)");
+  ref->add_option("--x", ref_x, "x of the point [m] (tank frame from the left wall for sloshing/standing)");
+  ref->add_option("--z", ref_z, "z of the point above the still-water level [m] (for u, w, p)");
+  ref->add_option("--t-end", ref_tend, "end time [s]");
+  ref->add_option("--dt", ref_dt, "time step of the table [s]")->check(CLI::PositiveNumber);
+
   std::string doc_solver = "sph";
   auto *doc = app.add_subcommand("doc", "Print the case-file reference of a solver (Markdown)");
   doc->add_option("--solver", doc_solver, "Solver whose sections to describe");
@@ -102,6 +127,30 @@ int main(int argc, char **argv)
               std::cout << "  " << f.stem().string();
               for (std::size_t k = f.stem().string().size(); k < 26; ++k) std::cout << ' ';
               std::cout << description << '\n';
+            }
+          return 0;
+        }
+      if (*ref)
+        {
+          std::unique_ptr<hyflume::waves::WaveField> f;
+          if (ref_field == "sloshing")
+            f = std::make_unique<hyflume::waves::LinearSloshingTank>(ref_a, ref_omega, ref_L, ref_d, ref_modes);
+          else if (ref_field == "standing")
+            f = std::make_unique<hyflume::waves::LinearStandingWave>(ref_a, ref_mode, ref_L, ref_d);
+          else if (ref_field == "airy")
+            f = std::make_unique<hyflume::waves::AiryWave>(ref_H, ref_T, ref_d);
+          else if (ref_field == "stokes2")
+            f = std::make_unique<hyflume::waves::StokesSecondOrderWave>(ref_H, ref_T, ref_d);
+          else
+            f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
+          std::cout << "t,eta,u,w,p\n";
+          std::cout.precision(10);
+          const long n = static_cast<long>(std::floor(ref_tend / ref_dt + 1e-9));
+          for (long k = 0; k <= n; ++k)
+            {
+              const double t = k * ref_dt;
+              const auto s = f->sample(ref_x, ref_z, t);
+              std::cout << t << ',' << f->elevation(ref_x, t) << ',' << s.u << ',' << s.w << ',' << s.p << '\n';
             }
           return 0;
         }

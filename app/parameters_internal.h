@@ -3,6 +3,7 @@
 #pragma once
 
 #include "app/case_file.h"
+#include "fnpt/config.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -27,6 +28,11 @@ void declare(dealii::ParameterHandler &prm, const std::string &name, const std::
 void declare_sph_parameters(dealii::ParameterHandler &prm);
 sph::SphConfig read_sph_config(dealii::ParameterHandler &prm, const std::string &file,
                                const RunSettings &settings);
+
+/// Declarations and reader of the FNPT solver's sections (fnpt_case.cc).
+void declare_fnpt_parameters(dealii::ParameterHandler &prm);
+fnpt::FnptConfig read_fnpt_config(dealii::ParameterHandler &prm, const std::string &file,
+                                  const RunSettings &settings);
 
 /// What the program knows about one solver: how to declare and read its case-file sections
 /// (the reader does every physical consistency check and refuses bad input with InputError),

@@ -23,12 +23,33 @@ std::string sph_derived(const std::any &config)
      << ", CFL = " << c.effective_cfl();
   return os.str();
 }
+std::any read_fnpt(dealii::ParameterHandler &prm, const std::string &file, const RunSettings &s)
+{
+  return read_fnpt_config(prm, file, s);
+}
+
+std::string fnpt_derived(const std::any &config)
+{
+  const auto &c = std::any_cast<const fnpt::FnptConfig &>(config);
+  const unsigned p = c.fe_degree;
+  const std::size_t dofs = std::size_t(c.cells_x * p + 1) * (c.cells_z * p + 1);
+  const double dx_node = c.length / (c.cells_x * p);
+  std::ostringstream os;
+  os << c.cells_x << " x " << c.cells_z << " Q" << p << " cells, " << dofs << " dofs, " << c.cells_x * p + 1
+     << " surface nodes " << dx_node << " m apart; dt = " << c.time_step << " s (reference period "
+     << c.reference_period << " s: " << c.reference_period / c.time_step << " steps, RK4 bound "
+     << fnpt::rk4_stability_bound(dx_node, c.gravity) << " s)";
+  if (c.reference_wave_speed > 0 && c.reference_period > 0)
+    os << ", " << c.reference_wave_speed * c.reference_period / dx_node << " surface nodes per wavelength";
+  return os.str();
+}
 } // namespace
 
 const std::vector<SolverHooks> &solver_hooks()
 {
   static const std::vector<SolverHooks> hooks = {
     {"sph", "standalone delta-SPH", declare_sph_parameters, read_sph, sph_derived},
+    {"fnpt", "FNPT potential-flow wave tank (deal.II FEM)", declare_fnpt_parameters, read_fnpt, fnpt_derived},
   };
   return hooks;
 }

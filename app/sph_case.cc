@@ -1,11 +1,14 @@
 // Case-file sections of the standalone SPH solver: declarations, reading and the physical
 // consistency checks that refuse a set-up before any computation.
+#include "app/csv_table.h"
 #include "app/parameters_internal.h"
+#include "waves/wavemaker.h"
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -81,7 +84,7 @@ void declare_sph_parameters(ParameterHandler &prm)
           "symplectic: second-order drift-kick-drift (one force sweep per step); rk4: classical "
           "Runge-Kutta as in the seed thesis (four).");
   declare(prm, "CFL", "0", Patterns::Double(0, 3), "-",
-          "Acoustic CFL number, dt = CFL h/(c0 + |u|max); 0: 0.4 (symplectic) or 1.2 (rk4).");
+          "Acoustic CFL number, dt = CFL h/(c0 + |u|max); 0: 0.6 (symplectic) or 1.2 (rk4).");
   declare(prm, "Force CFL", "0.25", Patterns::Double(0, 2), "-", "dt <= Force CFL sqrt(h/|a|max).");
   declare(prm, "Maximum time step", "0.01", Patterns::Double(0), "s", "Upper bound of the adaptive time step.");
   prm.leave_subsection();
@@ -98,6 +101,87 @@ void declare_sph_parameters(ParameterHandler &prm)
           "Water-level gauges 'name: x' separated by ';': free-surface elevation z at x [m].");
   declare(prm, "Fronts", "", Patterns::List(Patterns::Anything(), 0, maxi, ","), "-",
           "Names of surge-front probes: largest x of the fluid [m].");
+  declare(prm, "Run-up", "",
+          Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
+          "Run-up gauges 'name: x' separated by ';': the highest fluid particle within 2 dp of x, e.g. at a "
+          "wall (z [m]).");
+  declare(prm, "Forces", "",
+          Patterns::Map(Patterns::Anything(), Patterns::List(Patterns::Double(), 4, 4, ","), 0, maxi, ";", ":"),
+          "m", "Wall forces 'name: x0, z0, x1, z1' separated by ';': the pressure integrated over the wall "
+          "segment, walked with the fluid on the left (columns name_Fx, name_Fz [N/m]).");
+  declare(prm, "Paddle pressure", "",
+          Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
+          "Pressure probes 'name: z' on the wavemaker paddle face, z above the bottom in the paddle's "
+          "rest frame [Pa].");
+  declare(prm, "Paddle force", "", Patterns::List(Patterns::Anything(), 0, maxi, ","), "-",
+          "Names of probes of the force on the wet paddle face (columns name_Fx, name_Fz [N/m]).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Wavemaker");
+  declare(prm, "Type", "none", Patterns::Selection("none|piston|flap"), "-",
+          "Wavemaker paddle: a plate of dummy particles (the fluid side at Position) moving as a piston "
+          "(translation) or a flap (rotation about the hinge; a fixed pedestal below it).");
+  declare(prm, "Position", "0.3", Patterns::Double(0), "m",
+          "Rest position x0 of the paddle face; the fluid lies at x >= x0, and the room behind the paddle "
+          "must hold its stroke and its dummy layers.");
+  declare(prm, "Hinge height", "0", Patterns::Double(0), "m", "Flap: hinge height above the bottom.");
+  declare(prm, "Water depth", "0", Patterns::Double(0), "m",
+          "Still-water depth at the paddle for the transfer function; 0: the top of the fluid at x0.");
+  declare(prm, "Signal", "regular",
+          Patterns::Selection("regular|second_order|sinusoidal|irregular|solitary|formula|time_series"), "-",
+          "regular: first-order waves of Wave height and Wave period through the linear transfer function "
+          "(thesis eq. 3.53); second_order: with the Madsen (1971) correction of the free second harmonic; "
+          "sinusoidal: X = Stroke/2 sin(Angular frequency t); irregular: JONSWAP/Bretschneider sea with "
+          "seeded phases; solitary: Goring (1978) paddle motion for a solitary wave of Wave height (thesis "
+          "eqs. 4.5-4.6); formula: X(t) from Formula; time_series: X(t) from a CSV file (t, X).");
+  declare(prm, "Wave height", "0.1", Patterns::Double(0), "m", "H (regular, solitary) or Hm0 (irregular).");
+  declare(prm, "Wave period", "2", Patterns::Double(0), "s", "T (regular) or peak period Tp (irregular).");
+  declare(prm, "Stroke", "0.2", Patterns::Double(0), "m", "Sinusoidal signal: full stroke S.");
+  declare(prm, "Angular frequency", "3.13", Patterns::Double(0), "rad/s", "Sinusoidal signal: omega.");
+  declare(prm, "Ramp time", "0", Patterns::Double(0), "s", "Half-cosine ramp of the paddle signal.");
+  declare(prm, "Spectrum", "jonswap", Patterns::Selection("jonswap|bretschneider"), "-", "Irregular signal: spectrum.");
+  declare(prm, "Peak enhancement", "3.3", Patterns::Double(1, 20), "-", "JONSWAP gamma.");
+  declare(prm, "Components", "256", Patterns::Integer(1, 100000), "-", "Irregular signal: number of frequencies.");
+  declare(prm, "Seed", "1", Patterns::Integer(0), "-", "Irregular signal: seed of the random phases.");
+  declare(prm, "Formula", "0", Patterns::Anything(), "m", "Formula signal: X(t) (muparser, variable t).");
+  declare(prm, "Time series file", "", Patterns::Anything(), "-",
+          "Time-series signal: CSV file with columns t [s], X [m] (path relative to the case file).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Tank motion");
+  declare(prm, "Type", "none", Patterns::Selection("none|sinusoid|random|formula|time_series"), "-",
+          "Rigid motion of the whole tank (sloshing): sinusoid: horizontal X = Amplitude sin(Angular frequency "
+          "t) (thesis eq. 5.1); random: horizontal X from a Bretschneider spectrum with seeded phases and a "
+          "ramp (thesis eqs. 5.3-5.5); formula: Horizontal, Vertical, Rotation as functions of t; time_series: "
+          "a CSV file.");
+  declare(prm, "Pivot", "0, 0", Patterns::List(Patterns::Double(), 2, 2, ","), "m",
+          "Rest position of the point the tank rotates about (and whose displacement the motion gives).");
+  declare(prm, "Amplitude", "0.05", Patterns::Double(0), "m", "Sinusoid: amplitude a_h.");
+  declare(prm, "Angular frequency", "1", Patterns::Double(0), "rad/s", "Sinusoid: omega_h.");
+  declare(prm, "Significant height", "0.05", Patterns::Double(0), "m", "Random: Hs of the displacement spectrum (eq. 5.3).");
+  declare(prm, "Peak angular frequency", "1", Patterns::Double(0), "rad/s", "Random: omega_p (eq. 5.3).");
+  declare(prm, "Cut-off factor", "5", Patterns::Double(0.1, 100), "-",
+          "Random: the spectrum is cut at this multiple of the first natural frequency omega_1 (thesis: 5).");
+  declare(prm, "Components", "200", Patterns::Integer(1, 100000), "-", "Random: number of frequencies.");
+  declare(prm, "Seed", "1", Patterns::Integer(0), "-", "Random: seed of the random phases.");
+  declare(prm, "Ramp time", "0", Patterns::Double(0), "s", "Random: ramp t_r of eq. 5.5.");
+  declare(prm, "Horizontal", "0", Patterns::Anything(), "m", "Formula: horizontal displacement X(t).");
+  declare(prm, "Vertical", "0", Patterns::Anything(), "m", "Formula: vertical displacement Z(t).");
+  declare(prm, "Rotation", "0", Patterns::Anything(), "rad", "Formula: rotation theta(t), counter-clockwise.");
+  declare(prm, "Time series file", "", Patterns::Anything(), "-",
+          "Time series: CSV file (path relative to the case file), first column t [s].");
+  declare(prm, "Time series quantity", "roll_degrees", Patterns::Selection("roll_degrees|roll_radians|horizontal"),
+          "-", "Time series: what the second column is: a rotation about the pivot (degrees or radians, "
+          "counter-clockwise; use Time series sign = -1 for clockwise data) or a horizontal displacement [m].");
+  declare(prm, "Time series sign", "1", Patterns::Double(-1, 1), "-", "Time series: factor on the values (+1 or -1).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Damping zone");
+  declare(prm, "Start", "0", Patterns::Double(0), "m", "Where the zone begins (tank frame).");
+  declare(prm, "Length", "0", Patterns::Double(0), "m",
+          "Length of the zone (about one wavelength); 0: no damping zone. Velocities relax toward rest, "
+          "u <- u exp(-nu dt), nu = Strength ((x - Start)/Length)^2.");
+  declare(prm, "Strength", "10", Patterns::Double(0), "1/s", "nu at the end of the zone.");
   prm.leave_subsection();
 }
 
@@ -131,7 +215,7 @@ std::vector<std::string> split(const std::string &s, char sep)
 
 } // namespace
 
-sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, const RunSettings &)
+sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, const RunSettings &settings)
 {
   sph::SphConfig c;
   prm.enter_subsection("Physics");
@@ -187,7 +271,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   prm.leave_subsection();
 
   prm.enter_subsection("Probes");
-  std::set<std::string> names{"t", "mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed"};
+  std::set<std::string> names{"t", "mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed", "damping_loss"};
   auto add_probe = [&](const std::string &entry, sph::ProbeSpec p) {
     if (p.name.empty() || p.name.find_first_of(",\"' \t") != std::string::npos)
       refuse(file, "Probes/" + entry, "has a probe named '" + p.name + "'",
@@ -220,7 +304,246 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     }
   for (const std::string &name : split(prm.get("Fronts"), ','))
     add_probe("Fronts", {name, sph::ProbeType::front, 0, 0});
+  for (const std::string &item : split(prm.get("Run-up"), ';'))
+    {
+      const auto colon = item.find(':');
+      add_probe("Run-up", {trim(item.substr(0, colon)), sph::ProbeType::runup, std::stod(item.substr(colon + 1)), 0});
+    }
+  for (const std::string &item : split(prm.get("Forces"), ';'))
+    {
+      const auto colon = item.find(':');
+      const auto v = split(item.substr(colon + 1), ',');
+      sph::ProbeSpec p{trim(item.substr(0, colon)), sph::ProbeType::force, std::stod(v[0]), std::stod(v[1])};
+      p.x1 = std::stod(v[2]);
+      p.z1 = std::stod(v[3]);
+      p.segment = true;
+      names.insert(p.name + "_Fx");
+      names.insert(p.name + "_Fz");
+      add_probe("Forces", p);
+    }
+  std::vector<std::pair<std::string, double>> paddle_pressure;
+  for (const std::string &item : split(prm.get("Paddle pressure"), ';'))
+    {
+      const auto colon = item.find(':');
+      paddle_pressure.emplace_back(trim(item.substr(0, colon)), std::stod(item.substr(colon + 1)));
+    }
+  const auto paddle_force = split(prm.get("Paddle force"), ',');
   prm.leave_subsection();
+
+  // Wavemaker, tank motion, damping zone.
+  const std::string case_dir = std::filesystem::path(file).parent_path().string();
+  auto resolve = [&](const std::string &p) {
+    return std::filesystem::path(p).is_absolute() || case_dir.empty() ? p : case_dir + "/" + p;
+  };
+  auto time_formula = [&](const std::string &entry, const std::string &expr) {
+    auto f = std::make_shared<dealii::FunctionParser<1>>(1);
+    try
+      {
+        f->initialize("t", expr, formula_constants(c.gravity));
+        (void)f->value(dealii::Point<1>(0.0));
+      }
+    catch (const std::exception &)
+      {
+        refuse(file, entry, "'" + expr + "' is not a valid formula", "a muparser expression in t (constants pi, g)");
+      }
+    return std::function<double(double)>([f](double t) { return f->value(dealii::Point<1>(t)); });
+  };
+  auto table = [&](const std::string &entry, const std::string &name) {
+    if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
+    try
+      {
+        return read_csv_table(resolve(name));
+      }
+    catch (const std::exception &e)
+      {
+        refuse(file, entry, std::string("cannot be used: ") + e.what(), "a CSV file of numbers (t, value)");
+      }
+  };
+  double fluid_top_at = 0; // top of the fluid, for the default wavemaker depth
+  for (const auto &b : c.fluid_blocks) fluid_top_at = std::max(fluid_top_at, b.z1);
+
+  prm.enter_subsection("Wavemaker");
+  const std::string wm_type = prm.get("Type");
+  if (wm_type != "none")
+    {
+      auto &wm = c.wavemaker;
+      wm.type = wm_type == "piston" ? sph::WavemakerType::piston : sph::WavemakerType::flap;
+      wm.x0 = prm.get_double("Position");
+      wm.hinge_z = prm.get_double("Hinge height");
+      const double depth = prm.get_double("Water depth") > 0 ? prm.get_double("Water depth") : fluid_top_at;
+      if (wm.type == sph::WavemakerType::flap && !(wm.hinge_z < depth))
+        refuse(file, "Wavemaker/Hinge height", "is " + str(wm.hinge_z) + " m, not below the still-water level (" +
+                                                  str(depth) + " m)", "0 <= hinge < water depth");
+      const waves::PaddleType paddle =
+        wm.type == sph::WavemakerType::piston ? waves::PaddleType::piston : waves::PaddleType::flap;
+      const std::string signal = prm.get("Signal");
+      const double ramp_time = prm.get_double("Ramp time");
+      std::shared_ptr<const waves::PaddleMotion> motion;
+      if (signal == "regular" || signal == "second_order")
+        {
+          waves::RegularWaveSpec r;
+          r.height = prm.get_double("Wave height");
+          r.period = prm.get_double("Wave period");
+          r.depth = depth;
+          r.paddle = paddle;
+          r.hinge_above_bed = wm.hinge_z;
+          r.order = signal == "regular" ? 1 : 2;
+          r.ramp_time = ramp_time;
+          r.gravity = c.gravity;
+          if (!(r.period > 0)) refuse(file, "Wavemaker/Wave period", "is 0", "a positive period");
+          motion = waves::make_regular_paddle(r);
+        }
+      else if (signal == "sinusoidal")
+        motion = waves::make_sinusoidal_paddle(prm.get_double("Stroke"), prm.get_double("Angular frequency"), ramp_time);
+      else if (signal == "irregular")
+        {
+          waves::IrregularWaveSpec r;
+          r.spectrum = prm.get("Spectrum") == "jonswap" ? waves::SpectrumType::jonswap : waves::SpectrumType::bretschneider;
+          r.significant_height = prm.get_double("Wave height");
+          r.peak_period = prm.get_double("Wave period");
+          r.gamma = prm.get_double("Peak enhancement");
+          r.components = prm.get_integer("Components");
+          r.seed = static_cast<unsigned>(prm.get_integer("Seed"));
+          r.depth = depth;
+          r.paddle = paddle;
+          r.hinge_above_bed = wm.hinge_z;
+          r.ramp_time = ramp_time;
+          r.gravity = c.gravity;
+          motion = waves::make_irregular_paddle(r);
+        }
+      else if (signal == "solitary")
+        {
+          if (wm.type != sph::WavemakerType::piston)
+            refuse(file, "Wavemaker/Signal", "is solitary for a flap", "solitary waves with a piston");
+          motion = waves::make_goring_solitary_paddle(prm.get_double("Wave height"), depth, c.gravity);
+        }
+      else
+        {
+          // A user signal X(t): formula or time series, wrapped as a paddle motion.
+          struct UserPaddle : waves::PaddleMotion
+          {
+            std::shared_ptr<sph::RigidMotion> m;
+            double position(double t) const override { return m->at(t).dx; }
+            double velocity(double t) const override { return m->at(t).u; }
+            double acceleration(double t) const override { return m->at(t).ax; }
+          };
+          auto u = std::make_shared<UserPaddle>();
+          if (signal == "formula")
+            u->m = std::make_shared<sph::FunctionMotion>(time_formula("Wavemaker/Formula", prm.get("Formula")), nullptr, nullptr);
+          else
+            {
+              const CsvTable t = table("Wavemaker/Time series file", prm.get("Time series file"));
+              if (t.columns.size() < 2)
+                refuse(file, "Wavemaker/Time series file", "has fewer than two columns", "t, X");
+              std::vector<double> zero(t.columns[0].size(), 0.0);
+              try
+                {
+                  u->m = std::make_shared<sph::TimeSeriesMotion>(t.columns[0], t.columns[1], zero, zero);
+                }
+              catch (const std::exception &e)
+                {
+                  refuse(file, "Wavemaker/Time series file", e.what(), "increasing times");
+                }
+            }
+          motion = u;
+        }
+      if (wm.type == sph::WavemakerType::piston)
+        wm.motion = std::make_shared<sph::PistonMotion>(motion);
+      else
+        wm.motion = std::make_shared<sph::FlapMotion>(motion, depth - wm.hinge_z);
+      // Largest excursion of the paddle face over the run (sampled), for the layout check.
+      for (int k = 0; k <= 2000; ++k)
+        wm.max_excursion = std::max(wm.max_excursion, std::abs(motion->position(settings.end_time * k / 2000)));
+    }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Tank motion");
+  const std::string tm_type = prm.get("Type");
+  {
+    const auto pv = split(prm.get("Pivot"), ',');
+    c.tank_pivot_x = std::stod(pv[0]);
+    c.tank_pivot_z = std::stod(pv[1]);
+  }
+  if (tm_type == "sinusoid")
+    {
+      const double a = prm.get_double("Amplitude"), w = prm.get_double("Angular frequency");
+      c.tank_motion = std::make_shared<sph::FunctionMotion>([a, w](double t) { return a * std::sin(w * t); },
+                                                           nullptr, nullptr);
+    }
+  else if (tm_type == "random")
+    {
+      // Bretschneider displacement spectrum (thesis eq. 5.3) up to the cut-off Factor x omega_1,
+      // seeded phases (eq. 5.4), ramp (eq. 5.5).
+      const double depth = fluid_top_at, L = c.tank_length;
+      const double k1 = M_PI / L, w1 = std::sqrt(c.gravity * k1 * std::tanh(k1 * depth));
+      waves::IrregularWaveSpec r;
+      r.spectrum = waves::SpectrumType::bretschneider;
+      r.significant_height = prm.get_double("Significant height");
+      const double wp = prm.get_double("Peak angular frequency");
+      if (!(wp > 0)) refuse(file, "Tank motion/Peak angular frequency", "is 0", "a positive frequency");
+      r.peak_period = 2 * M_PI / wp;
+      r.f_min_over_fp = 0.05;
+      r.f_max_over_fp = prm.get_double("Cut-off factor") * w1 / wp;
+      r.components = prm.get_integer("Components");
+      r.seed = static_cast<unsigned>(prm.get_integer("Seed"));
+      const waves::WaveComponents comp = waves::irregular_components(r);
+      c.tank_motion = std::make_shared<sph::SpectralTranslation>(comp.frequency, comp.amplitude, comp.phase,
+                                                                 prm.get_double("Ramp time"));
+    }
+  else if (tm_type == "formula")
+    c.tank_motion = std::make_shared<sph::FunctionMotion>(time_formula("Tank motion/Horizontal", prm.get("Horizontal")),
+                                                         time_formula("Tank motion/Vertical", prm.get("Vertical")),
+                                                         time_formula("Tank motion/Rotation", prm.get("Rotation")));
+  else if (tm_type == "time_series")
+    {
+      const CsvTable t = table("Tank motion/Time series file", prm.get("Time series file"));
+      if (t.columns.size() < 2) refuse(file, "Tank motion/Time series file", "has fewer than two columns", "t, value");
+      const std::string q = prm.get("Time series quantity");
+      const double sign = prm.get_double("Time series sign");
+      std::vector<double> value = t.columns[1], zero(value.size(), 0.0);
+      for (double &v : value) v *= sign * (q == "roll_degrees" ? M_PI / 180.0 : 1.0);
+      try
+        {
+          c.tank_motion = q == "horizontal" ? std::make_shared<sph::TimeSeriesMotion>(t.columns[0], value, zero, zero)
+                                            : std::make_shared<sph::TimeSeriesMotion>(t.columns[0], zero, zero, value);
+        }
+      catch (const std::exception &e)
+        {
+          refuse(file, "Tank motion/Time series file", e.what(), "increasing times");
+        }
+    }
+  prm.leave_subsection();
+  c.motion_horizon = settings.end_time;
+
+  prm.enter_subsection("Damping zone");
+  c.damping.x_start = prm.get_double("Start");
+  c.damping.length = prm.get_double("Length");
+  c.damping.strength = prm.get_double("Strength");
+  prm.leave_subsection();
+
+  // Paddle probes: on the face x0 (paddle rest frame).
+  for (const auto &[name, z] : paddle_pressure)
+    {
+      if (c.wavemaker.type == sph::WavemakerType::none)
+        refuse(file, "Probes/Paddle pressure", "is set without a wavemaker", "probes on a paddle of Wavemaker/Type");
+      sph::ProbeSpec p{name, sph::ProbeType::pressure, c.wavemaker.x0, z};
+      p.frame = sph::ProbeFrame::paddle;
+      add_probe("Paddle pressure", p);
+    }
+  for (const auto &name : paddle_force)
+    {
+      if (c.wavemaker.type == sph::WavemakerType::none)
+        refuse(file, "Probes/Paddle force", "is set without a wavemaker", "probes on a paddle of Wavemaker/Type");
+      const double zb = c.wavemaker.type == sph::WavemakerType::flap ? c.wavemaker.hinge_z : 0.0;
+      sph::ProbeSpec p{name, sph::ProbeType::force, c.wavemaker.x0, c.tank_height};
+      p.x1 = c.wavemaker.x0;
+      p.z1 = zb;
+      p.segment = true;
+      p.frame = sph::ProbeFrame::paddle;
+      names.insert(p.name + "_Fx");
+      names.insert(p.name + "_Fz");
+      add_probe("Paddle force", p);
+    }
 
   // Formulas.
   if (!region.empty())
@@ -304,6 +627,24 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
            "gives a kernel support radius of " + str(c.support_radius()) +
              " m, not smaller than the tank (" + str(std::min(L, H)) + " m)",
            "support = " + str(sph::kernel_support_factor(c.kernel)) + " x ratio x dp < tank length and height");
+  if (c.wavemaker.type != sph::WavemakerType::none)
+    {
+      const double room = c.wavemaker.x0 - c.wavemaker.max_excursion - c.layers() * c.dp;
+      if (!(room > c.dp))
+        refuse(file, "Wavemaker/Position", "is " + str(c.wavemaker.x0) + " m: the paddle (stroke +-" +
+                                               str(c.wavemaker.max_excursion) + " m, " + str(c.layers()) +
+                                               " dummy layers) does not fit in front of the left wall",
+               "x0 > largest excursion + layers x dp + dp = " +
+                 str(c.wavemaker.max_excursion + (c.layers() + 1) * c.dp) + " m");
+      if (!(c.wavemaker.x0 < L))
+        refuse(file, "Wavemaker/Position", "is not inside the tank", "0 < x0 < Geometry/Tank/Length");
+      for (const auto &b : c.fluid_blocks)
+        if (b.x0 < c.wavemaker.x0 - eps)
+          refuse(file, "Geometry/Fluid/Blocks", "puts fluid behind the wavemaker face (x0 = " + str(c.wavemaker.x0) + " m)",
+                 "blocks with x0 >= Wavemaker/Position");
+    }
+  if (c.damping.length > 0 && (c.damping.x_start < -eps || c.damping.x_start + c.damping.length > L + eps))
+    refuse(file, "Damping zone/Length", "puts the zone outside the tank", "Start >= 0 and Start + Length <= tank length");
   if (c.fluid_region)
     {
       bool any = false;

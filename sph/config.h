@@ -3,8 +3,10 @@
 #pragma once
 
 #include "sph/kernels.h"
+#include "sph/motion.h"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,7 +14,11 @@ namespace hyflume::sph {
 
 enum class TimeIntegrator { symplectic, rk4 };
 enum class WallVelocityCondition { no_slip, free_slip };
-enum class ProbeType { pressure, gauge, front };
+enum class ProbeType { pressure, gauge, front, force, runup };
+enum class WavemakerType { none, piston, flap };
+/// Frame a probe is given in: the tank's (fixed to the tank walls, which may move) or the
+/// wavemaker paddle's (rest configuration).
+enum class ProbeFrame { tank, paddle };
 
 struct Rectangle
 {
@@ -23,9 +29,31 @@ struct ProbeSpec
 {
   std::string name;
   ProbeType type = ProbeType::pressure;
-  double x = 0, z = 0;   // pressure: the point (or segment start); gauge: x; front: unused
+  double x = 0, z = 0;   // pressure: the point (or segment start); gauge: x; front: unused;
+                         // force: segment start
   bool segment = false;  // pressure: average over the segment (x, z)-(x1, z1), like a sensor face
-  double x1 = 0, z1 = 0;
+  double x1 = 0, z1 = 0; // segment end (force: walk from start to end with the fluid on the left)
+  ProbeFrame frame = ProbeFrame::tank;
+};
+
+/// A wavemaker paddle: a plate of dummy particles whose face (the fluid side, +x) is at x0 at
+/// rest, from the bottom to the top of the tank. A piston translates; a flap rotates about the
+/// hinge (x0, hinge_z) and stands on a fixed pedestal below the hinge.
+struct WavemakerSpec
+{
+  WavemakerType type = WavemakerType::none;
+  double x0 = 0;       // rest position of the paddle face [m]
+  double hinge_z = 0;  // flap: hinge elevation above the bottom [m]
+  std::shared_ptr<const RigidMotion> motion; // the paddle motion (piston: translation; flap: rotation)
+  double max_excursion = 0; // largest |X| of the paddle face over the run [m] (for the layout checks)
+};
+
+/// Passive absorption: velocities relax toward the wall velocity (rest) in x in [x_start,
+/// x_start + length] of the tank frame, u <- u exp(-nu(x) dt), nu = strength ((x - x_start)/length)^2.
+struct DampingZoneSpec
+{
+  double x_start = 0, length = 0; // length 0: no zone
+  double strength = 10.0;         // nu at the end of the zone [1/s]
 };
 
 struct SphConfig
@@ -68,6 +96,14 @@ struct SphConfig
   std::function<void(double x, double z, double &u, double &w)> initial_velocity;
   bool hydrostatic_initial_pressure = true;
 
+  /// Optional rigid motion of the whole tank about (tank_pivot_x, tank_pivot_z) (sloshing).
+  std::shared_ptr<const RigidMotion> tank_motion;
+  double tank_pivot_x = 0, tank_pivot_z = 0;
+  WavemakerSpec wavemaker;
+  DampingZoneSpec damping;
+  /// Time span over which moving walls are tracked to size the domain box [s].
+  double motion_horizon = 0;
+
   std::vector<ProbeSpec> probes;
 
   // Failure detection
@@ -76,7 +112,7 @@ struct SphConfig
   double smoothing_length() const { return h_over_dp * dp; }
   double support_radius() const { return kernel_support_factor(kernel) * smoothing_length(); }
   int layers() const;
-  double default_cfl() const { return integrator == TimeIntegrator::rk4 ? 1.2 : 0.4; }
+  double default_cfl() const { return integrator == TimeIntegrator::rk4 ? 1.2 : 0.6; }
   double effective_cfl() const { return cfl > 0 ? cfl : default_cfl(); }
 };
 

@@ -15,12 +15,29 @@ int SphConfig::layers() const
 Box domain_box(const SphConfig &c)
 {
   const double t = c.layers() * c.dp;
-  Box b;
-  b.xmin = -t - c.dp;
-  b.xmax = c.tank_length + t + c.dp;
-  b.zmin = -t - c.dp;
-  b.zmax = c.tank_closed_top ? c.tank_height + t + c.dp : c.tank_height + std::max(0.5 * c.tank_height, 4 * t);
-  return b;
+  const double top = c.tank_closed_top ? c.tank_height + t + c.dp
+                                       : c.tank_height + std::max(0.5 * c.tank_height, 4 * t);
+  Box b{-t - c.dp, -t - c.dp, c.tank_length + t + c.dp, top};
+  if (!c.tank_motion) return b;
+  // A moving tank: the union of its boxes over the run (corners sampled along the motion).
+  Box u{1e300, 1e300, -1e300, -1e300};
+  const int n = 4000;
+  const double horizon = c.motion_horizon > 0 ? c.motion_horizon : 0;
+  for (int k = 0; k <= n; ++k)
+    {
+      const RigidState s = c.tank_motion->at(horizon * k / n);
+      for (double cx : {b.xmin, b.xmax})
+        for (double cz : {b.zmin, b.zmax})
+          {
+            double x, z;
+            s.place(cx, cz, c.tank_pivot_x, c.tank_pivot_z, x, z);
+            u.xmin = std::min(u.xmin, x);
+            u.xmax = std::max(u.xmax, x);
+            u.zmin = std::min(u.zmin, z);
+            u.zmax = std::max(u.zmax, z);
+          }
+    }
+  return u;
 }
 
 namespace {
@@ -127,9 +144,27 @@ ParticleSet build_particles(const SphConfig &c, const TaitEquationOfState &eos)
         const std::size_t i =
           ps.add(ParticleKind::wall, xx, zz, 0, 0, c.rho0, c.rho0 * dxs[jx] * dzs[jz]);
         ps.body[i] = 0;
-        ps.xs[i] = std::clamp(xx, 0.0, L);
-        ps.zs[i] = c.tank_closed_top ? std::clamp(zz, 0.0, H) : std::max(zz, 0.0);
+        ps.xs[i] = ps.xs_rest[i] = std::clamp(xx, 0.0, L);
+        ps.zs[i] = ps.zs_rest[i] = c.tank_closed_top ? std::clamp(zz, 0.0, H) : std::max(zz, 0.0);
       }
+  // Wavemaker paddle: a plate of dummy particles behind the face x = x0 (body 1), from the bottom
+  // (piston) or from the hinge (flap) to the top of the tank; a flap stands on a fixed pedestal
+  // (part of the tank, body 0) below the hinge.
+  if (c.wavemaker.type != WavemakerType::none)
+    {
+      const double x0 = c.wavemaker.x0;
+      const double zh = c.wavemaker.type == WavemakerType::flap ? c.wavemaker.hinge_z : 0.0;
+      for (double zz : lattice_1d(0, H, dp))
+        for (int k = 0; k < nl; ++k)
+          {
+            const double xx = x0 - (k + 0.5) * dp;
+            const std::size_t i = ps.add(ParticleKind::wall, xx, zz, 0, 0, c.rho0,
+                                         c.rho0 * dp * H / std::lround(H / dp));
+            ps.body[i] = zz < zh ? 0 : 1;
+            ps.xs[i] = ps.xs_rest[i] = x0;
+            ps.zs[i] = ps.zs_rest[i] = zz;
+          }
+    }
   ps.count_kinds();
   return ps;
 }

@@ -6,7 +6,7 @@ namespace hyflume::sph {
 
 void ParticleSet::resize(std::size_t n)
 {
-  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &xs, &zs, &x0, &z0, &p, &vol, &prho2, &prho2_push, &uv, &wv, &ax, &az, &drho,
+  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest, &x0, &z0, &p, &vol, &prho2, &prho2_push, &uv, &wv, &ax, &az, &drho,
                   &gx, &gz, &xsph_u, &xsph_w, &lambda, &shift_x, &shift_z, &wall_u, &wall_w, &wall_ax, &wall_az})
     v->resize(n, 0.0);
   kind.resize(n, ParticleKind::fluid);
@@ -31,8 +31,10 @@ std::size_t ParticleSet::add(ParticleKind k, double px, double pz, double pu, do
   rho[i] = prho;
   mass[i] = m;
   id[i] = static_cast<std::uint32_t>(i);
-  xs[i] = px;
-  zs[i] = pz;
+  xs[i] = xs_rest[i] = px;
+  zs[i] = zs_rest[i] = pz;
+  x_rest[i] = px;
+  z_rest[i] = pz;
   return i;
 }
 
@@ -58,8 +60,8 @@ void permute(std::vector<T> &v, const std::vector<std::uint32_t> &perm, std::vec
 void ParticleSet::reorder(const std::vector<std::uint32_t> &perm)
 {
   // Only the state that lives across steps moves; derived fields are recomputed before use.
-  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &fluid, &xs, &zs, &drho, &xsph_u, &xsph_w, &wall_u,
-                  &wall_w, &wall_ax, &wall_az})
+  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &fluid, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest,
+                  &drho, &xsph_u, &xsph_w, &wall_u, &wall_w, &wall_ax, &wall_az})
     permute(*v, perm, scratch_);
   std::vector<ParticleKind> tk;
   permute(kind, perm, tk);

@@ -23,6 +23,8 @@ struct ParticleSet
   std::vector<std::uint32_t> id; // original index, for diagnostics and output ordering
   std::vector<std::int32_t> body; // wall particles: index of the rigid body they belong to; -1 fluid
   std::vector<double> xs, zs;     // wall particles: closest point on the solid surface
+  std::vector<double> x_rest, z_rest, xs_rest, zs_rest; // wall particles: position and surface
+                                  // point in the rest configuration of their body
 
   // Derived fields, recomputed before use (not permuted).
   std::vector<double> x0, z0;     // position at the last neighbour-list build (skin check)

@@ -53,6 +53,13 @@ Simulation::Simulation(const SphConfig &config)
     throw std::invalid_argument("particle spacing and sound speed must be positive");
   ps_ = build_particles(config_, scheme_.eos());
   if (ps_.n_fluid == 0) throw std::invalid_argument("the fluid region holds no particle");
+  // Rigid bodies: 0 the tank, 1 the wavemaker paddle (pivot: the face at the bottom, or the hinge).
+  bodies_.push_back({config_.tank_pivot_x, config_.tank_pivot_z, config_.tank_motion, {}});
+  if (config_.wavemaker.type != WavemakerType::none)
+    bodies_.push_back({config_.wavemaker.x0,
+                       config_.wavemaker.type == WavemakerType::flap ? config_.wavemaker.hinge_z : 0.0,
+                       config_.wavemaker.motion, {}});
+  move_walls(0.0);
   list_radius_ = scheme_.support_radius() * (1.0 + config_.skin);
   grid_.setup(box_, list_radius_);
   rebuild_neighbours();
@@ -96,7 +103,8 @@ void Simulation::ensure_neighbours(double dt)
     }
   // Bound on the motion of the coming step: drift with the velocity at both ends of the step plus
   // the largest shift of the last step (shifts are small and change slowly).
-  const double reach = std::sqrt(dmax2) + dt * (max_speed_ + dt * max_accel_) + 1.5 * last_max_shift_;
+  const double speed = std::max(max_speed_, max_wall_speed_);
+  const double reach = std::sqrt(dmax2) + dt * (speed + dt * max_accel_) + 1.5 * last_max_shift_;
   if (reach > 0.5 * config_.skin * scheme_.support_radius()) rebuild_neighbours();
 }
 
@@ -138,6 +146,7 @@ void Simulation::step()
     step_symplectic(dt);
   if (config_.shifting) apply_shifting();
   keep_fluid_out_of_walls();
+  if (config_.damping.length > 0) apply_damping(dt);
   dt_ = dt;
   time_ += dt;
   ++stats_.steps;
@@ -168,6 +177,7 @@ void Simulation::step_symplectic(double dt)
       }
   };
   drift(true);
+  move_walls(time_ + hdt);
   scheme_.equation_of_state(ps);
   {
     ScopedTimer t(stats_.seconds_walls);
@@ -185,6 +195,7 @@ void Simulation::step_symplectic(double dt)
       ps.w[i] += dt * ps.az[i];
     }
   drift(false);
+  move_walls(time_ + dt);
   {
     ScopedTimer t(stats_.seconds_walls);
     scheme_.wall_boundary(ps, nl_, mirror_nl_); // wall velocities mirror u^{n+1}
@@ -212,8 +223,10 @@ void Simulation::step_rk4(double dt)
       acc_[k].assign(n, 0.0);
     }
   const double stage_c[3] = {0.5, 0.5, 1.0}, weight[4] = {1, 2, 2, 1};
+  const double stage_time[4] = {0.0, 0.5, 0.5, 1.0};
   for (int s = 0; s < 4; ++s)
     {
+      move_walls(time_ + stage_time[s] * dt);
       evaluate_full_rates();
       const double wgt = weight[s];
       const bool last = s == 3;
@@ -262,28 +275,150 @@ void Simulation::apply_shifting()
   last_max_shift_ = std::sqrt(smax2);
 }
 
+bool Simulation::walls_move() const
+{
+  for (const auto &b : bodies_)
+    if (b.motion) return true;
+  return false;
+}
+
+void Simulation::move_walls(double t)
+{
+  // Every wall particle sits at its rest position carried by its body's rigid motion; its
+  // velocity and acceleration enter the boundary conditions (Adami et al. 2012, Marrone et al.
+  // 2013).
+  if (!walls_move()) return;
+  for (auto &b : bodies_)
+    if (b.motion) b.state = b.motion->at(t);
+  const std::size_t n = ps_.size();
+  double vmax2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2)
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      if (ps_.kind[i] != ParticleKind::wall) continue;
+      const Body &b = bodies_[static_cast<std::size_t>(ps_.body[i])];
+      if (!b.motion) continue;
+      const RigidState &s = b.state;
+      s.place(ps_.x_rest[i], ps_.z_rest[i], b.x0, b.z0, ps_.x[i], ps_.z[i]);
+      s.place(ps_.xs_rest[i], ps_.zs_rest[i], b.x0, b.z0, ps_.xs[i], ps_.zs[i]);
+      s.kinematics(ps_.x[i], ps_.z[i], b.x0 + s.dx, b.z0 + s.dz, ps_.wall_u[i], ps_.wall_w[i],
+                   ps_.wall_ax[i], ps_.wall_az[i]);
+      vmax2 = std::max(vmax2, ps_.wall_u[i] * ps_.wall_u[i] + ps_.wall_w[i] * ps_.wall_w[i]);
+    }
+  max_wall_speed_ = std::sqrt(vmax2);
+}
+
+void Simulation::frame_point(ProbeFrame f, double px, double pz, double &x, double &z) const
+{
+  const Body &b = bodies_[f == ProbeFrame::paddle && bodies_.size() > 1 ? 1 : 0];
+  if (!b.motion) { x = px; z = pz; return; }
+  b.state.place(px, pz, b.x0, b.z0, x, z);
+}
+
+void Simulation::frame_acceleration(ProbeFrame f, double x, double z, double &ax, double &az) const
+{
+  const Body &b = bodies_[f == ProbeFrame::paddle && bodies_.size() > 1 ? 1 : 0];
+  double vx, vz;
+  ax = az = 0;
+  if (b.motion) b.state.kinematics(x, z, b.x0 + b.state.dx, b.z0 + b.state.dz, vx, vz, ax, az);
+}
+
+void Simulation::apply_damping(double dt)
+{
+  // Passive absorption: the velocity relative to the tank relaxes toward zero across the zone
+  // (in the tank frame), u_rel <- u_rel exp(-nu(x) dt) with nu = strength ((x - x_d)/L_d)^2;
+  // the kinetic energy removed is accumulated.
+  const DampingZoneSpec &d = config_.damping;
+  const Body &tank = bodies_[0];
+  const std::size_t n = ps_.size();
+  double removed = 0;
+#pragma omp parallel for schedule(static) reduction(+ : removed)
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      if (ps_.kind[i] != ParticleKind::fluid) continue;
+      double xr = ps_.x[i], zr = ps_.z[i], vx = 0, vz = 0, ax, az;
+      if (tank.motion)
+        {
+          tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, xr, zr);
+          tank.state.kinematics(ps_.x[i], ps_.z[i], tank.x0 + tank.state.dx, tank.z0 + tank.state.dz, vx,
+                                vz, ax, az);
+        }
+      const double s = (xr - d.x_start) / d.length;
+      if (s <= 0) continue;
+      const double nu = d.strength * std::min(s, 1.0) * std::min(s, 1.0);
+      const double f = std::exp(-nu * dt);
+      const double u0 = ps_.u[i], w0 = ps_.w[i];
+      ps_.u[i] = vx + f * (u0 - vx);
+      ps_.w[i] = vz + f * (w0 - vz);
+      removed += 0.5 * ps_.mass[i] * (u0 * u0 + w0 * w0 - ps_.u[i] * ps_.u[i] - ps_.w[i] * ps_.w[i]);
+    }
+  damping_loss_ += removed;
+}
+
 void Simulation::keep_fluid_out_of_walls()
 {
-  // Safety net, counted in the statistics: a fluid particle that has crossed the tank surface
-  // into the solid (which the dummy-particle pressure should prevent, but a particle in tension
-  // arriving at high speed, e.g. the tip of a dam-break front at impact, feels no repulsion) is
-  // mirrored back across the surface with its normal velocity reversed (an elastic bounce).
+  // Safety net, counted in the statistics: a fluid particle that has crossed a wall surface into
+  // the solid (which the dummy-particle pressure should prevent, but a particle in tension arriving
+  // at high speed, e.g. the tip of a dam-break front at impact, feels no repulsion) is mirrored
+  // back across the surface with its velocity relative to the wall reflected (an elastic bounce).
+  // The solids are described in each body's rest frame: the tank (outside [0, L] x [0, H]) and the
+  // paddle (the plate behind its face x0).
   const double L = config_.tank_length, H = config_.tank_height;
   const bool lid = config_.tank_closed_top;
+  const bool paddle = config_.wavemaker.type != WavemakerType::none;
+  const double x0 = config_.wavemaker.x0, thick = config_.layers() * config_.dp;
   const std::size_t n = ps_.size();
   std::size_t count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::size_t i = 0; i < n; ++i)
     {
       if (ps_.kind[i] != ParticleKind::fluid) continue;
-      double &x = ps_.x[i], &z = ps_.z[i], &u = ps_.u[i], &w = ps_.w[i];
-      const bool below_rim = lid || z < H; // above an open tank's walls there is no wall
-      bool moved = false;
-      if (z < 0) { z = -z; w = std::abs(w); moved = true; }
-      if (lid && z > H) { z = 2 * H - z; w = -std::abs(w); moved = true; }
-      if (below_rim && x < 0) { x = -x; u = std::abs(u); moved = true; }
-      if (below_rim && x > L) { x = 2 * L - x; u = -std::abs(u); moved = true; }
-      count += moved;
+      for (std::size_t bi = 0; bi < (paddle ? 2u : 1u); ++bi)
+        {
+          const Body &b = bodies_[bi];
+          double x = ps_.x[i], z = ps_.z[i];
+          if (b.motion) b.state.rest_of(ps_.x[i], ps_.z[i], b.x0, b.z0, x, z);
+          // Outward (into the fluid) normal in the rest frame and the penetration depth.
+          double nx = 0, nz = 0, depth = 0;
+          if (bi == 0)
+            {
+              const bool below_rim = lid || z < H; // above an open tank's walls there is no wall
+              if (z < 0) { nz = 1; depth = -z; }
+              else if (lid && z > H) { nz = -1; depth = z - H; }
+              else if (below_rim && x < 0) { nx = 1; depth = -x; }
+              else if (below_rim && x > L) { nx = -1; depth = x - L; }
+            }
+          else if (x < x0 && x > x0 - thick && z < H)
+            {
+              nx = 1;
+              depth = x0 - x;
+            }
+          if (depth <= 0) continue;
+          x += 2 * depth * nx;
+          z += 2 * depth * nz;
+          double vx = 0, vz = 0, ax, az;
+          if (b.motion)
+            {
+              const double c = std::cos(b.state.theta), s = std::sin(b.state.theta);
+              const double wnx = c * nx - s * nz, wnz = s * nx + c * nz;
+              nx = wnx;
+              nz = wnz;
+              double xw, zw;
+              b.state.place(x, z, b.x0, b.z0, xw, zw);
+              x = xw;
+              z = zw;
+              b.state.kinematics(x, z, b.x0 + b.state.dx, b.z0 + b.state.dz, vx, vz, ax, az);
+            }
+          ps_.x[i] = x;
+          ps_.z[i] = z;
+          const double un = (ps_.u[i] - vx) * nx + (ps_.w[i] - vz) * nz;
+          if (un < 0)
+            {
+              ps_.u[i] -= 2 * un * nx;
+              ps_.w[i] -= 2 * un * nz;
+            }
+          ++count;
+        }
     }
   stats_.wall_reflections += count;
 }
@@ -371,6 +506,97 @@ std::size_t Simulation::particles_inside_walls() const
   return count;
 }
 
+double Simulation::surface_elevation(double x, ProbeFrame frame) const
+{
+  return with_kernel(config_.kernel, scheme_.smoothing_length(), [&](const auto &K) {
+    // The gauge is the vertical line x = const of its frame (tilted when the tank rotates).
+    double bx, bz, tx, tz;
+    frame_point(frame, x, 0.0, bx, bz);
+    frame_point(frame, x, 1.0, tx, tz);
+    const double ex = tx - bx, ez = tz - bz; // unit vector along the gauge
+    // Fluid particles within the support of the line, with their position along it.
+    std::vector<std::uint32_t> col;
+    double smax = -std::numeric_limits<double>::infinity(), smin = -smax;
+    for (std::size_t j = 0; j < ps_.size(); ++j)
+      {
+        if (ps_.kind[j] != ParticleKind::fluid) continue;
+        const double rx = ps_.x[j] - bx, rz = ps_.z[j] - bz;
+        const double along = rx * ex + rz * ez, across = rx * ez - rz * ex;
+        if (std::abs(across) >= K.radius) continue;
+        col.push_back(static_cast<std::uint32_t>(j));
+        smax = std::max(smax, along);
+        smin = std::min(smin, along);
+      }
+    if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
+    auto fraction = [&](double s) {
+      const double qx = bx + s * ex, qz = bz + s * ez;
+      double f = 0;
+      for (std::uint32_t j : col)
+        {
+          const double dx = qx - ps_.x[j], dz = qz - ps_.z[j], r2 = dx * dx + dz * dz;
+          if (r2 < K.radius * K.radius) f += ps_.mass[j] / ps_.rho[j] * K.W(std::sqrt(r2));
+        }
+      return f;
+    };
+    // March down from above the highest particle until the volume fraction reaches 1/2.
+    const double step = 0.25 * config_.dp;
+    double s = smax + K.radius, fprev = fraction(s);
+    for (; s > smin - K.radius; s -= step)
+      {
+        const double f = fraction(s - step);
+        if (f >= 0.5) return s - (0.5 - fprev) / (f - fprev) * step;
+        fprev = f;
+      }
+    return std::numeric_limits<double>::quiet_NaN();
+  });
+}
+
+double Simulation::pressure_at(ProbeFrame frame, double px, double pz) const
+{
+  double x, z, ax, az, p = 0;
+  frame_point(frame, px, pz, x, z);
+  frame_acceleration(frame, x, z, ax, az);
+  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p);
+  return p;
+}
+
+void Simulation::force_on_segment(ProbeFrame frame, double x0, double z0, double x1, double z1,
+                                  double &fx, double &fz) const
+{
+  // F = -int p n ds over the wall segment, n its unit normal pointing into the fluid (the left of
+  // the direction of travel), evaluated at midpoints no farther than dp/2 apart.
+  double wx0, wz0, wx1, wz1;
+  frame_point(frame, x0, z0, wx0, wz0);
+  frame_point(frame, x1, z1, wx1, wz1);
+  const double len = std::hypot(wx1 - wx0, wz1 - wz0);
+  const int n = std::max(2, static_cast<int>(std::ceil(2 * len / config_.dp)));
+  const double nx = -(wz1 - wz0) / len, nz = (wx1 - wx0) / len, ds = len / n;
+  fx = fz = 0;
+  for (int k = 0; k < n; ++k)
+    {
+      const double s = (k + 0.5) / n;
+      const double p = pressure_at(frame, x0 + s * (x1 - x0), z0 + s * (z1 - z0));
+      fx -= p * nx * ds;
+      fz -= p * nz * ds;
+    }
+}
+
+double Simulation::run_up(double x, ProbeFrame frame) const
+{
+  // Highest fluid particle within two particle spacings of the frame's vertical x = const (a wall
+  // run-up gauge: the thin sheet on the wall is where a volume-fraction gauge reads too low).
+  double zmax = -std::numeric_limits<double>::infinity();
+  const Body &b = bodies_[frame == ProbeFrame::paddle && bodies_.size() > 1 ? 1 : 0];
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    {
+      if (ps_.kind[i] != ParticleKind::fluid) continue;
+      double xr = ps_.x[i], zr = ps_.z[i];
+      if (b.motion) b.state.rest_of(ps_.x[i], ps_.z[i], b.x0, b.z0, xr, zr);
+      if (std::abs(xr - x) < 2 * config_.dp) zmax = std::max(zmax, zr);
+    }
+  return zmax;
+}
+
 double Simulation::front_position() const
 {
   double xf = -std::numeric_limits<double>::infinity();
@@ -379,59 +605,20 @@ double Simulation::front_position() const
   return xf;
 }
 
-double Simulation::surface_elevation(double x) const
-{
-  return with_kernel(config_.kernel, scheme_.smoothing_length(), [&](const auto &K) {
-    // Fluid particles of the column |x_j - x| < R.
-    std::vector<std::uint32_t> col;
-    double ztop = -std::numeric_limits<double>::infinity(), zbot = -ztop;
-    const int cx = grid_.cell_x(x);
-    for (int iz = 0; iz < grid_.nz(); ++iz)
-      {
-        const std::uint32_t b = grid_.begin(std::max(0, cx - 1), iz);
-        const std::uint32_t e = grid_.end(std::min(grid_.nx() - 1, cx + 1), iz);
-        for (std::uint32_t j = b; j < e; ++j)
-          if (ps_.kind[j] == ParticleKind::fluid && std::abs(ps_.x[j] - x) < K.radius)
-            {
-              col.push_back(j);
-              ztop = std::max(ztop, ps_.z[j]);
-              zbot = std::min(zbot, ps_.z[j]);
-            }
-      }
-    if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
-    auto fraction = [&](double zq) {
-      double s = 0;
-      for (std::uint32_t j : col)
-        {
-          const double dx = x - ps_.x[j], dz = zq - ps_.z[j], r2 = dx * dx + dz * dz;
-          if (r2 < K.radius * K.radius) s += ps_.mass[j] / ps_.rho[j] * K.W(std::sqrt(r2));
-        }
-      return s;
-    };
-    // March down from above the highest particle until the volume fraction reaches 1/2.
-    const double step = 0.25 * config_.dp;
-    double zq = ztop + K.radius, fprev = fraction(zq);
-    for (; zq > zbot - K.radius; zq -= step)
-      {
-        const double f = fraction(zq - step);
-        if (f >= 0.5)
-          {
-            const double s = (0.5 - fprev) / (f - fprev);
-            return zq - s * step;
-          }
-        fprev = f;
-      }
-    return std::numeric_limits<double>::quiet_NaN();
-  });
-}
-
 std::vector<std::string> Simulation::probe_names() const
 {
   std::vector<std::string> names;
   for (const auto &p : config_.probes)
-    names.push_back(p.name);
+    if (p.type == ProbeType::force)
+      {
+        names.push_back(p.name + "_Fx");
+        names.push_back(p.name + "_Fz");
+      }
+    else
+      names.push_back(p.name);
   for (const char *s : {"mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed"})
     names.emplace_back(s);
+  if (config_.damping.length > 0) names.emplace_back("damping_loss");
   return names;
 }
 
@@ -448,18 +635,25 @@ std::vector<double> Simulation::probe_values() const
           for (int k = 0; k < n; ++k)
             {
               const double s = n > 1 ? double(k) / (n - 1) : 0.0;
-              double pr = 0;
-              scheme_.pressure_at(ps_, grid_, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z), 0.0, 0.0, pr);
-              sum += pr;
+              sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z));
             }
           v.push_back(sum / n);
           break;
         }
-        case ProbeType::gauge: v.push_back(surface_elevation(p.x)); break;
+        case ProbeType::gauge: v.push_back(surface_elevation(p.x, p.frame)); break;
         case ProbeType::front: v.push_back(front_position()); break;
+        case ProbeType::runup: v.push_back(run_up(p.x, p.frame)); break;
+        case ProbeType::force: {
+          double fx, fz;
+          force_on_segment(p.frame, p.x, p.z, p.x1, p.z1, fx, fz);
+          v.push_back(fx);
+          v.push_back(fz);
+          break;
+        }
       }
   const Integrals in = integrals();
   v.insert(v.end(), {in.mass, in.kinetic, in.potential, in.internal, max_speed_});
+  if (config_.damping.length > 0) v.push_back(damping_loss_);
   return v;
 }
 

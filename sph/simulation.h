@@ -64,9 +64,19 @@ public:
   /// Number of fluid particles that sit inside the solid (below the bottom or beyond a side wall).
   std::size_t particles_inside_walls() const;
 
-  /// Free-surface elevation at x (highest level where the kernel-summed fluid volume fraction is
-  /// 1/2), or NaN if there is no fluid in that column.
-  double surface_elevation(double x) const;
+  /// Free-surface elevation at x of the frame (highest level along the frame's vertical where the
+  /// kernel-summed fluid volume fraction is 1/2), or NaN if there is no fluid in that column.
+  double surface_elevation(double x, ProbeFrame frame = ProbeFrame::tank) const;
+  /// Pressure at a point of the frame, extrapolated to it as for a wall particle.
+  double pressure_at(ProbeFrame frame, double x, double z) const;
+  /// Force per unit width the fluid exerts on the wall segment (x0, z0)-(x1, z1) of the frame,
+  /// the fluid on the left of the direction of travel.
+  void force_on_segment(ProbeFrame frame, double x0, double z0, double x1, double z1, double &fx,
+                        double &fz) const;
+  /// Kinetic energy removed by the damping zone so far [J/m].
+  double damping_loss() const { return damping_loss_; }
+  /// Highest fluid particle within two particle spacings of x (a wall run-up gauge), in the frame.
+  double run_up(double x, ProbeFrame frame = ProbeFrame::tank) const;
   /// Largest x of the fluid (the surge front of a dam break).
   double front_position() const;
 
@@ -80,6 +90,21 @@ private:
   void check_health();
   void apply_shifting();
   void keep_fluid_out_of_walls();
+  void apply_damping(double dt);
+  bool walls_move() const;
+  /// Places every wall particle of a moving body at time t, with its velocity and acceleration.
+  void move_walls(double t);
+  void frame_point(ProbeFrame f, double px, double pz, double &x, double &z) const;
+  void frame_acceleration(ProbeFrame f, double x, double z, double &ax, double &az) const;
+
+  struct Body
+  {
+    double x0, z0; // pivot at rest
+    std::shared_ptr<const RigidMotion> motion;
+    RigidState state;
+  };
+  std::vector<Body> bodies_;
+  double max_wall_speed_ = 0, damping_loss_ = 0;
 
   SphConfig config_;
   DeltaSphScheme scheme_;

@@ -1,0 +1,171 @@
+// Plain description of an FNPT (fully nonlinear potential flow) run. The case-file layer (app/)
+// fills it from a .prm file; tests and benchmarks fill it directly. No deal.II here.
+//
+// Frame (shared with SPH, ../shared/design/architecture.md): SI units, 2D, x along the flume from
+// the wavemaker's rest position (x = 0), z up from the still-water level (z = 0); the bed is at
+// z = -h(x). A sloshing tank (Tank motion) is described in the frame that moves with the tank.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hyflume::fnpt {
+
+/// How the vertical sigma layers are spaced.
+enum class LayerDistribution
+{
+  uniform,          // equal layers
+  surface_clustered // sigma_j = sin(pi/2 j/Nz): thin layers at the free surface (design notes §3.1)
+};
+
+enum class WavemakerType
+{
+  none,   // x = 0 is a fixed wall
+  piston, // the whole paddle moves with X(t)
+  flap    // paddle hinged at `hinge_above_bed`, X(t) is its displacement at the still-water level
+};
+
+enum class PaddleSignal
+{
+  regular,    // target height and period through the linear transfer function (order 1 or 2)
+  sinusoidal, // given stroke and angular frequency, X = (S/2) sin(omega t)
+  irregular,  // JONSWAP / Bretschneider sea, seeded phases
+  solitary,   // Goring (1978) solitary-wave paddle
+  formula     // user formula X(t)
+};
+
+enum class SpectrumShape { jonswap, bretschneider };
+
+/// Wavemaker at x = 0, imposed as Neumann data on the mean paddle position (design notes §1.3,
+/// `mean_position`: the error is O(stroke / wavelength)).
+struct WavemakerConfig
+{
+  WavemakerType type = WavemakerType::none;
+  PaddleSignal signal = PaddleSignal::regular;
+  double hinge_above_bed = 0; // flap hinge height above the bed [m]
+  // regular / solitary
+  double height = 0.1; // target wave height H [m]
+  double period = 2.0; // T [s]
+  int order = 1;       // 1 or 2 (second-order generation)
+  // sinusoidal
+  double stroke = 0.2; // full stroke S [m]
+  double omega = 3.13; // angular frequency [rad/s]
+  // irregular
+  SpectrumShape spectrum = SpectrumShape::jonswap;
+  double significant_height = 0.1, peak_period = 2.0, gamma = 3.3;
+  double f_min_over_fp = 0.5, f_max_over_fp = 3.0;
+  int components = 256;
+  unsigned seed = 1;
+  // common
+  double ramp_time = 0; // half-cosine ramp of the signal [s]
+  // formula: paddle displacement at the still-water level X(t) [m]; its velocity and
+  // acceleration are taken by central differences.
+  std::function<double(double)> formula;
+  std::string formula_text;
+};
+
+/// Horizontal motion of the whole tank (sloshing), x_T(t). The solver works in the tank frame,
+/// where the motion appears as a uniform horizontal body force -x_T''(t) (Faltinsen 1978).
+struct TankMotionConfig
+{
+  bool enabled = false;
+  // x_T(t) and its second derivative [m], [m/s^2]
+  std::function<double(double)> position, acceleration;
+  std::string description; // for logs
+  double omega = 0;        // characteristic angular frequency (0: unknown) [rad/s]
+  // x_T'(0) [m/s]. The water is at rest before t = 0; a tank that starts with a velocity gives
+  // the water the impulse of an impulsive start, whose potential in the tank frame is
+  // phi~ = -x_T'(0) x on the free surface (the absolute potential is 0 there: p = 0).
+  double velocity0 = 0;
+};
+
+/// Damping ("absorbing beach") zone on [start, start + length]: Newtonian cooling in both
+/// free-surface conditions, nu(x) = strength * omega * ((x - start)/length)^2 (Cointe 1990;
+/// Clement 1996; design notes §1.5).
+struct DampingZoneConfig
+{
+  bool enabled = false;
+  double start = 0, length = 0; // [m]
+  double strength = 1.0;        // alpha [-]
+  double omega = 0;             // [rad/s]; the reader resolves 0 to the wavemaker's frequency
+};
+
+struct GaugeSpec
+{
+  std::string name;
+  double x = 0; // [m]
+};
+
+struct PointProbeSpec
+{
+  std::string name;
+  double x = 0, z = 0; // [m]
+};
+
+/// Breaking and health monitor (design notes §4). Breaking stops the run (exit code 3).
+struct MonitorConfig
+{
+  double breaking_ratio = 0.85;  // kinematic criterion u_crest / c_crest (Barthelemy et al. 2018)
+  double max_slope = 1.0;        // |eta_x| above this stops the run (45 deg; the sigma mesh is poor beyond)
+  double warn_slope = 0.577;     // tan 30 deg: warning (geometric breaking onset)
+  double min_depth_ratio = 0.05; // a column with (eta + h)/h0 below this stops the run
+  double sawtooth_warn = 1e-2;   // 2dx indicator (SurfaceOperators::sawtooth) that triggers a warning
+  bool stop_on_breaking = true;
+};
+
+struct FnptConfig
+{
+  // Physics
+  double gravity = 9.81;  // [m/s^2]
+  double density = 1000;  // [kg/m^3]
+
+  // Geometry: a flume [0, length]; the still-water depth h(x) is the polyline through
+  // `bathymetry` (x, depth) points, constant beyond its ends; empty: constant `depth`.
+  double length = 10;
+  double depth = 1;
+  std::vector<std::pair<double, double>> bathymetry;
+  double depth_at(double x) const;
+  double max_depth() const;
+  double min_depth() const;
+
+  // Discretisation
+  unsigned int fe_degree = 2;
+  unsigned int cells_x = 100, cells_z = 4;
+  LayerDistribution layers = LayerDistribution::uniform;
+  unsigned int quadrature_extra = 1; // Gauss points per direction = degree + 1 + extra (curved cells)
+  // Nonlinear terms of the dynamic condition: true = Galerkin (L2 projection with 2p + 1 Gauss
+  // points per surface element, like the kinematic condition); false = collocation at the
+  // nodes (design notes §2.3), which lets a 2dx mode grow in steep progressive waves.
+  bool galerkin_dynamic_condition = true;
+
+  // Time stepping (classical RK4)
+  double time_step = 0;        // [s]
+  double reference_period = 0; // typical wave period [s] (time step, logs)
+  double reference_wave_speed = 0; // typical crest speed [m/s] (breaking monitor); 0: sqrt(g h_max)
+  double end_time = 1;         // [s]
+  unsigned int filter_interval = 0; // 5-point Longuet-Higgins & Cokelet filter every N steps; 0: never
+
+  // Initial state: eta(x, 0) and the surface potential phi~(x, 0); empty: zero.
+  std::function<double(double)> initial_elevation, initial_potential;
+
+  WavemakerConfig wavemaker;
+  TankMotionConfig tank_motion;
+  DampingZoneConfig damping;
+  MonitorConfig monitor;
+
+  std::vector<GaugeSpec> gauges;          // eta [m]
+  std::vector<PointProbeSpec> pressure;   // p [Pa] (dynamic + hydrostatic, relative to the atmosphere)
+  std::vector<PointProbeSpec> velocity;   // u, w [m/s]
+
+  // Output
+  double snapshot_interval = 0; // [s]; 0: none
+};
+
+/// Largest stable RK4 step for a mesh with `surface_node_spacing`: the discrete
+/// Dirichlet-to-Neumann operator has lambda_max * dx_node <= 5.2 for Q1/Q2 (design notes §1.7,
+/// measured), and RK4 is stable on the imaginary axis for omega dt <= 2 sqrt(2).
+double rk4_stability_bound(double surface_node_spacing, double gravity);
+
+} // namespace hyflume::fnpt

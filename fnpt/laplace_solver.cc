@@ -1,0 +1,143 @@
+#include "fnpt/laplace_solver.h"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+
+#include <chrono>
+
+namespace hyflume::fnpt {
+
+using namespace dealii;
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points)
+  : mesh_(mesh), n_q_(quadrature_points)
+{
+  DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
+  DoFTools::make_sparsity_pattern(mesh.dof_handler(), dsp);
+  sparsity_.copy_from(dsp);
+  A_.reinit(sparsity_);
+  Ac_.reinit(sparsity_);
+  is_surface_.assign(mesh.dof_handler().n_dofs(), false);
+  for (auto d : mesh.surface_dofs()) is_surface_[d] = true;
+}
+
+void LaplaceSolver::assemble_and_factorize()
+{
+  auto t0 = std::chrono::steady_clock::now();
+  const auto &fe = mesh_.fe();
+  const QGauss<2> quadrature(n_q_);
+  FEValues<2> fev(mesh_.mapping(), fe, quadrature, update_gradients | update_JxW_values);
+  const unsigned int dpc = fe.n_dofs_per_cell(), nq = quadrature.size();
+  FullMatrix<double> local(dpc, dpc);
+  std::vector<types::global_dof_index> dofs(dpc);
+  A_ = 0;
+  for (const auto &cell : mesh_.dof_handler().active_cell_iterators())
+    {
+      fev.reinit(cell);
+      local = 0;
+      for (unsigned int q = 0; q < nq; ++q)
+        {
+          const double jxw = fev.JxW(q);
+          if (!(jxw > 0))
+            throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(cell->center()[0]) + " m");
+          for (unsigned int i = 0; i < dpc; ++i)
+            {
+              const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
+              for (unsigned int j = 0; j <= i; ++j) local(i, j) += gi * fev.shape_grad(j, q);
+            }
+        }
+      for (unsigned int i = 0; i < dpc; ++i)
+        for (unsigned int j = i + 1; j < dpc; ++j) local(i, j) = local(j, i);
+      cell->get_dof_indices(dofs);
+      A_.add(dofs, local);
+    }
+  // Ac: identity rows and columns on the Dirichlet (surface) dofs.
+  Ac_.copy_from(A_);
+  for (types::global_dof_index r = 0; r < Ac_.m(); ++r)
+    for (auto it = Ac_.begin(r); it != Ac_.end(r); ++it)
+      if (is_surface_[r] || is_surface_[it->column()]) it->value() = (it->column() == r) ? 1.0 : 0.0;
+  timings_.assembly += seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  umfpack_.initialize(Ac_);
+  timings_.factorization += seconds_since(t0);
+  ++timings_.factorizations;
+}
+
+void LaplaceSolver::neumann_load(const std::function<double(double)> &wavemaker,
+                                 const std::function<double(double)> &far_wall, Vector<double> &f) const
+{
+  auto t0 = std::chrono::steady_clock::now();
+  f.reinit(n_dofs());
+  if (!wavemaker && !far_wall) return;
+  const auto &fe = mesh_.fe();
+  const QGauss<1> quadrature(n_q_);
+  FEFaceValues<2> fv(mesh_.mapping(), fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+  for (const auto &cell : mesh_.dof_handler().active_cell_iterators())
+    {
+      if (!cell->at_boundary()) continue;
+      for (const unsigned int face : cell->face_indices())
+        {
+          if (!cell->face(face)->at_boundary()) continue;
+          const auto id = cell->face(face)->boundary_id();
+          const std::function<double(double)> *g = nullptr;
+          if (id == boundary::wavemaker && wavemaker) g = &wavemaker;
+          if (id == boundary::far_wall && far_wall) g = &far_wall;
+          if (!g) continue;
+          fv.reinit(cell, face);
+          cell->get_dof_indices(dofs);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              const double gq = (*g)(fv.quadrature_point(q)[1]) * fv.JxW(q);
+              for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i) f[dofs[i]] += fv.shape_value(i, q) * gq;
+            }
+        }
+    }
+  timings_.assembly += seconds_since(t0);
+}
+
+void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vector<double> &f,
+                          Vector<double> &phi) const
+{
+  auto t0 = std::chrono::steady_clock::now();
+  const auto &surf = mesh_.surface_dofs();
+  Vector<double> lift(n_dofs());
+  for (std::size_t k = 0; k < surf.size(); ++k) lift[surf[k]] = surface_values[k];
+  Vector<double> rhs(n_dofs());
+  A_.vmult(rhs, lift);
+  rhs.sadd(-1.0, 1.0, f); // rhs = f - A g
+  for (auto d : surf) rhs[d] = 0;
+  umfpack_.solve(rhs);
+  phi = rhs;
+  phi += lift;
+  timings_.solve += seconds_since(t0);
+  ++timings_.solves;
+}
+
+void LaplaceSolver::surface_flux(const Vector<double> &phi, const Vector<double> &f, std::vector<double> &r) const
+{
+  const auto &surf = mesh_.surface_dofs();
+  r.resize(surf.size());
+  for (std::size_t k = 0; k < surf.size(); ++k)
+    {
+      const auto row = surf[k];
+      double s = -f[row];
+      for (auto it = A_.begin(row); it != A_.end(row); ++it) s += it->value() * phi[it->column()];
+      r[k] = s;
+    }
+}
+
+double LaplaceSolver::dirichlet_energy(const Vector<double> &phi) const { return A_.matrix_norm_square(phi); }
+
+} // namespace hyflume::fnpt

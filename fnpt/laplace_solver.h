@@ -1,0 +1,72 @@
+// The Laplace problem for the velocity potential on the current (sigma-mapped) geometry, and the
+// consistent normal flux on the free surface (design notes §1.2, §2.3).
+//
+//   Delta phi = 0 in Omega(t),  phi = phi~ on the free surface (Dirichlet),
+//   d phi/dn = g_N on the walls, the bed and the wavemaker (Neumann, in the load f).
+//
+// The stiffness matrix A_ij = int grad N_i . grad N_j is assembled unconstrained on a fixed
+// sparsity pattern; the Dirichlet rows and columns of a copy Ac are replaced by the identity
+// and Ac is factorised once per geometry (UMFPACK through deal.II's SparseDirectUMFPACK). A
+// Dirichlet solve is a lifting: phi = g + Ac^-1 (f - A g) with g the surface values. The same
+// factorisation serves phi and the acceleration potential phi_t (same Dirichlet/Neumann
+// partition). The weak normal flux r = A phi - f restricted to the surface dofs,
+// r_i = int_Gamma N_i phi_n ds, is what the kinematic condition needs (design notes pitfall 6:
+// r must come from the unconstrained A).
+#pragma once
+
+#include "fnpt/flume_mesh.h"
+
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+
+#include <functional>
+#include <vector>
+
+namespace hyflume::fnpt {
+
+struct SolverTimings
+{
+  double assembly = 0, factorization = 0, solve = 0; // [s] accumulated
+  std::size_t factorizations = 0, solves = 0;
+};
+
+class LaplaceSolver
+{
+public:
+  /// `quadrature_points`: Gauss points per direction (p + 2 over-integrates the curved cells).
+  LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points);
+
+  /// Assembles A on the mesh's current mapping and factorises Ac.
+  void assemble_and_factorize();
+
+  /// Neumann load f_i = int N_i g ds on the wavemaker (x = 0) and the far wall (x = L), with
+  /// g(z) the outward normal derivative d phi/dn there; empty functions mean g = 0.
+  void neumann_load(const std::function<double(double z)> &wavemaker, const std::function<double(double z)> &far_wall,
+                    dealii::Vector<double> &f) const;
+
+  /// phi with phi = surface_values on the free surface and the Neumann load f.
+  void solve(const std::vector<double> &surface_values, const dealii::Vector<double> &f,
+             dealii::Vector<double> &phi) const;
+
+  /// r_Gamma = (A phi - f) on the surface dofs, ordered by x.
+  void surface_flux(const dealii::Vector<double> &phi, const dealii::Vector<double> &f, std::vector<double> &r) const;
+
+  /// phi^T A phi = int |grad phi|^2 (twice the kinetic energy over rho).
+  double dirichlet_energy(const dealii::Vector<double> &phi) const;
+
+  std::size_t n_dofs() const { return mesh_.dof_handler().n_dofs(); }
+  const SolverTimings &timings() const { return timings_; }
+  const dealii::SparseMatrix<double> &matrix() const { return A_; }
+
+private:
+  const FlumeMesh &mesh_;
+  unsigned int n_q_;
+  dealii::SparsityPattern sparsity_;
+  dealii::SparseMatrix<double> A_, Ac_;
+  std::vector<bool> is_surface_;
+  dealii::SparseDirectUMFPACK umfpack_;
+  mutable SolverTimings timings_;
+};
+
+} // namespace hyflume::fnpt

@@ -1,0 +1,417 @@
+#include "fnpt/wave_tank_impl.h"
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace hyflume::fnpt {
+
+using namespace dealii;
+
+namespace {
+std::string fmt(double v)
+{
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+} // namespace
+
+NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::PaddleMotion> paddle)
+  : cfg(c)
+  , mesh(c)
+  , laplace(mesh, c.fe_degree + 1 + c.quadrature_extra)
+  , wavemaker(c.wavemaker, std::move(paddle), c.depth_at(0.0))
+  , damping(c.damping)
+  , dt(c.time_step)
+{
+  if (cfg.wavemaker.type != WavemakerType::none && !wavemaker.active())
+    throw std::invalid_argument("a wavemaker is configured but no paddle motion was given");
+  if (!(dt > 0)) throw std::invalid_argument("the time step must be positive");
+  const auto &x = mesh.surface().x();
+  const std::size_t n = x.size();
+  nu.resize(n);
+  for (std::size_t j = 0; j < n; ++j) nu[j] = damping.coefficient(x[j]);
+  eta.assign(n, 0.0);
+  phis.assign(n, 0.0);
+  for (std::size_t j = 0; j < n; ++j)
+    {
+      if (cfg.initial_elevation) eta[j] = cfg.initial_elevation(x[j]);
+      if (cfg.initial_potential) phis[j] = cfg.initial_potential(x[j]);
+      if (cfg.tank_motion.enabled) phis[j] -= cfg.tank_motion.velocity0 * x[j];
+    }
+}
+
+void NumericalWaveTank::Impl::fail(const std::string &what, double x) const
+{
+  throw NumericalFailure(what + " at t = " + fmt(t) + " s (step " + std::to_string(steps) + "), x = " + fmt(x) + " m",
+                         t, steps, x);
+}
+
+double NumericalWaveTank::Impl::tank_acceleration_at(double time) const
+{
+  return cfg.tank_motion.enabled && cfg.tank_motion.acceleration ? cfg.tank_motion.acceleration(time) : 0.0;
+}
+
+void NumericalWaveTank::Impl::evaluate(double time, const std::vector<double> &eta_s,
+                                       const std::vector<double> &phis_s)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto &surf = mesh.surface();
+  const auto &x = surf.x();
+  const auto &h = mesh.column_depth();
+  const std::size_t n = x.size();
+  const double g = cfg.gravity, h0 = mesh.reference_depth();
+  for (std::size_t j = 0; j < n; ++j)
+    {
+      if (!std::isfinite(eta_s[j]) || !std::isfinite(phis_s[j])) fail("non-finite free surface", x[j]);
+      if ((eta_s[j] + h[j]) / h0 < cfg.monitor.min_depth_ratio)
+        fail("water column nearly dry (depth " + fmt(eta_s[j] + h[j]) + " m, below " +
+               fmt(cfg.monitor.min_depth_ratio) + " h0)",
+             x[j]);
+    }
+  mesh.move(eta_s);
+  try
+    {
+      laplace.assemble_and_factorize();
+    }
+  catch (const std::runtime_error &e)
+    {
+      fail(std::string("Laplace problem: ") + e.what(), 0.5 * mesh.length());
+    }
+  catch (const ExceptionBase &e)
+    {
+      fail(std::string("UMFPACK factorisation failed: ") + e.what(), 0.5 * mesh.length());
+    }
+  std::function<double(double)> paddle;
+  if (wavemaker.active()) paddle = [this, time](double z) { return wavemaker.normal_velocity(z, time); };
+  laplace.neumann_load(paddle, {}, f);
+  laplace.solve(phis_s, f, phi);
+  laplace.surface_flux(phi, f, r);
+
+  // Consistent-flux kinematic condition Mx eta_t = r_Gamma and the 1D derivatives.
+  eta_t = r;
+  surf.solve_mass(eta_t);
+  eta_x = surf.derivative(eta_s);
+  phis_x = surf.derivative(phis_s);
+  u.resize(n);
+  w.resize(n);
+  rate_eta.resize(n);
+  rate_phis.resize(n);
+  eval_time = time;
+  tank_acceleration = tank_acceleration_at(time);
+  for (std::size_t j = 0; j < n; ++j)
+    {
+      const double ex = eta_x[j], px = phis_x[j], s = 1 + ex * ex;
+      w[j] = (eta_t[j] + ex * px) / s;
+      u[j] = px - ex * w[j];
+      rate_eta[j] = eta_t[j] - nu[j] * eta_s[j];
+      rate_phis[j] = -g * eta_s[j] - nu[j] * phis_s[j] - tank_acceleration * x[j];
+    }
+  // Nonlinear part of the dynamic condition, N = -phi~_x^2/2 + w^2 (1 + eta_x^2)/2.
+  if (cfg.galerkin_dynamic_condition)
+    {
+      // Galerkin: Mx phi~_t = int N_i N dx with the interpolants and their exact derivatives at
+      // 2p + 1 Gauss points per element (over-integration against aliasing; Engsig-Karup,
+      // Eskilsson & Bigoni 2016), consistent with the weak kinematic condition.
+      surf.at_quadrature(eta_s, q_eta, q_eta_x);
+      surf.at_quadrature(phis_s, q_phis, q_phis_x);
+      surf.at_quadrature(eta_t, q_eta_t, q_dummy);
+      q_f.resize(q_eta.size());
+      for (std::size_t q = 0; q < q_f.size(); ++q)
+        {
+          const double ex = q_eta_x[q], px = q_phis_x[q], s = 1 + ex * ex;
+          const double wq = (q_eta_t[q] + ex * px) / s;
+          q_f[q] = -0.5 * px * px + 0.5 * wq * wq * s;
+        }
+      surf.quadrature_load(q_f, load);
+      surf.solve_mass(load);
+      for (std::size_t j = 0; j < n; ++j) rate_phis[j] += load[j];
+    }
+  else
+    for (std::size_t j = 0; j < n; ++j)
+      rate_phis[j] += -0.5 * phis_x[j] * phis_x[j] + 0.5 * w[j] * w[j] * (1 + eta_x[j] * eta_x[j]);
+  for (std::size_t j = 0; j < n; ++j)
+    if (!std::isfinite(rate_eta[j]) || !std::isfinite(rate_phis[j])) fail("non-finite free-surface rates", x[j]);
+  phi_t_current = false;
+  seconds_rhs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void NumericalWaveTank::Impl::ensure_evaluated()
+{
+  if (evaluated) return;
+  evaluate(t, eta, phis);
+  evaluated = true;
+}
+
+void NumericalWaveTank::Impl::ensure_phi_t()
+{
+  ensure_evaluated();
+  if (phi_t_current) return;
+  // Acceleration potential (design notes §1.9): Bernoulli on the surface, the paddle's
+  // acceleration on the wavemaker, the same factorisation.
+  const auto &x = mesh.surface().x();
+  std::vector<double> dirichlet(x.size());
+  for (std::size_t j = 0; j < x.size(); ++j)
+    dirichlet[j] = -cfg.gravity * eta[j] - 0.5 * (u[j] * u[j] + w[j] * w[j]) - nu[j] * phis[j] -
+                   tank_acceleration * x[j];
+  std::function<double(double)> paddle;
+  const double time = t;
+  if (wavemaker.active()) paddle = [this, time](double z) { return wavemaker.normal_acceleration(z, time); };
+  laplace.neumann_load(paddle, {}, f_t);
+  laplace.solve(dirichlet, f_t, phi_t);
+  phi_t_current = true;
+}
+
+PointSample NumericalWaveTank::Impl::sample(const std::vector<double> &eta_s, const std::vector<double> &eta_t_s,
+                                            const Vector<double> &phi_s, const Vector<double> &phi_t_s,
+                                            double a_tank, double x, double z) const
+{
+  PointSample s;
+  const CellPoint cp = mesh.locate(x, z, eta_s);
+  s.above_surface = cp.above_surface;
+  s.below_bed = cp.below_bed;
+  s.outside = cp.outside_x;
+  const double xc = std::clamp(x, 0.0, mesh.length());
+  double values[2];
+  Tensor<1, 2> grads[2];
+  mesh.evaluate(cp, eta_s, phi_s, phi_t_s, values, grads);
+  s.field.eta = mesh.surface().interpolate(eta_s, xc);
+  s.eta_t = mesh.surface().interpolate(eta_t_s, xc);
+  s.field.u = grads[0][0];
+  s.field.w = grads[0][1];
+  s.field.ut = grads[1][0];
+  s.field.wt = grads[1][1];
+  const double zc = std::min(z, s.field.eta);
+  s.field.p = cp.above_surface ? 0.0
+                               : -cfg.density * (values[1] + 0.5 * grads[0].norm_square() + cfg.gravity * zc +
+                                                 a_tank * xc);
+  return s;
+}
+
+// ------------------------------------------------------------------------------------------
+
+NumericalWaveTank::NumericalWaveTank(const FnptConfig &config, std::shared_ptr<const waves::PaddleMotion> paddle)
+  : impl_(std::make_unique<Impl>(config, std::move(paddle)))
+{
+}
+
+NumericalWaveTank::~NumericalWaveTank() = default;
+
+const FnptConfig &NumericalWaveTank::config() const { return impl_->cfg; }
+const NumericalWaveTank::Impl &NumericalWaveTank::impl() const { return *impl_; }
+
+void NumericalWaveTank::step()
+{
+  Impl &d = *impl_;
+  d.ensure_evaluated();
+  const double t = d.t, dt = d.dt;
+  const std::size_t n = d.eta.size();
+  const std::vector<double> eta0 = d.eta, phis0 = d.phis;
+  std::vector<double> sum_eta = d.rate_eta, sum_phis = d.rate_phis; // k1
+  std::vector<double> ye(n), yp(n);
+  const double stage_dt[3] = {0.5 * dt, 0.5 * dt, dt};
+  const double weight[3] = {2.0, 2.0, 1.0};
+  for (int s = 0; s < 3; ++s)
+    {
+      for (std::size_t j = 0; j < n; ++j)
+        {
+          ye[j] = eta0[j] + stage_dt[s] * d.rate_eta[j];
+          yp[j] = phis0[j] + stage_dt[s] * d.rate_phis[j];
+        }
+      d.evaluated = false;
+      d.evaluate(t + stage_dt[s], ye, yp);
+      for (std::size_t j = 0; j < n; ++j)
+        {
+          sum_eta[j] += weight[s] * d.rate_eta[j];
+          sum_phis[j] += weight[s] * d.rate_phis[j];
+        }
+    }
+  for (std::size_t j = 0; j < n; ++j)
+    {
+      d.eta[j] = eta0[j] + dt / 6.0 * sum_eta[j];
+      d.phis[j] = phis0[j] + dt / 6.0 * sum_phis[j];
+    }
+  d.t = t + dt;
+  ++d.steps;
+  d.evaluated = false;
+  d.phi_t_current = false;
+  if (d.cfg.filter_interval > 0 && d.steps % d.cfg.filter_interval == 0)
+    {
+      d.mesh.surface().smooth_lhc(d.eta, true);
+      d.mesh.surface().smooth_lhc(d.phis, false);
+    }
+}
+
+double NumericalWaveTank::time() const { return impl_->t; }
+std::size_t NumericalWaveTank::steps() const { return impl_->steps; }
+double NumericalWaveTank::time_step() const { return impl_->dt; }
+std::size_t NumericalWaveTank::n_dofs() const { return impl_->laplace.n_dofs(); }
+std::size_t NumericalWaveTank::n_surface_nodes() const { return impl_->eta.size(); }
+std::size_t NumericalWaveTank::n_cells() const { return impl_->mesh.triangulation().n_active_cells(); }
+const std::vector<double> &NumericalWaveTank::x() const { return impl_->mesh.surface().x(); }
+const std::vector<double> &NumericalWaveTank::eta() const { return impl_->eta; }
+const std::vector<double> &NumericalWaveTank::surface_potential() const { return impl_->phis; }
+
+void NumericalWaveTank::set_state(const std::vector<double> &eta, const std::vector<double> &phis)
+{
+  if (eta.size() != impl_->eta.size() || phis.size() != impl_->phis.size())
+    throw std::invalid_argument("set_state: wrong number of surface nodes");
+  impl_->eta = eta;
+  impl_->phis = phis;
+  impl_->evaluated = false;
+  impl_->phi_t_current = false;
+}
+
+const std::vector<double> &NumericalWaveTank::eta_t() const
+{
+  impl_->ensure_evaluated();
+  return impl_->eta_t;
+}
+const std::vector<double> &NumericalWaveTank::eta_x() const
+{
+  impl_->ensure_evaluated();
+  return impl_->eta_x;
+}
+const std::vector<double> &NumericalWaveTank::surface_u() const
+{
+  impl_->ensure_evaluated();
+  return impl_->u;
+}
+const std::vector<double> &NumericalWaveTank::surface_w() const
+{
+  impl_->ensure_evaluated();
+  return impl_->w;
+}
+const std::vector<double> &NumericalWaveTank::still_water_depth() const { return impl_->mesh.column_depth(); }
+
+double NumericalWaveTank::elevation(double x) const { return impl_->mesh.surface().interpolate(impl_->eta, x); }
+double NumericalWaveTank::volume() const { return impl_->mesh.surface().integral(impl_->eta); }
+double NumericalWaveTank::still_water_volume() const
+{
+  return impl_->mesh.surface().integral(impl_->mesh.column_depth());
+}
+
+EnergyBudget NumericalWaveTank::energy() const
+{
+  Impl &d = *impl_;
+  d.ensure_evaluated();
+  EnergyBudget e;
+  e.kinetic = 0.5 * d.cfg.density * d.laplace.dirichlet_energy(d.phi);
+  e.potential = 0.5 * d.cfg.density * d.cfg.gravity * d.mesh.surface().mass_product(d.eta, d.eta);
+  return e;
+}
+
+double NumericalWaveTank::min_jacobian(double &x) const { return impl_->mesh.min_jacobian(impl_->eta, x); }
+double NumericalWaveTank::paddle_position() const { return impl_->wavemaker.position(impl_->t); }
+
+PointSample NumericalWaveTank::sample(double x, double z) const
+{
+  Impl &d = *impl_;
+  d.ensure_phi_t();
+  return d.sample(d.eta, d.eta_t, d.phi, d.phi_t, d.tank_acceleration, x, z);
+}
+
+std::shared_ptr<const FieldFrame> NumericalWaveTank::capture_frame() const
+{
+  Impl &d = *impl_;
+  d.ensure_phi_t();
+  auto f = std::make_shared<FieldFrame>();
+  f->time = d.t;
+  f->tank_acceleration = d.tank_acceleration;
+  f->eta = d.eta;
+  f->eta_t = d.eta_t;
+  f->phi = d.phi;
+  f->phi_t = d.phi_t;
+  return f;
+}
+
+double NumericalWaveTank::frame_time(const FieldFrame &frame) { return frame.time; }
+
+PointSample NumericalWaveTank::sample(const FieldFrame &fr, double x, double z) const
+{
+  return impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, x, z);
+}
+
+void NumericalWaveTank::sample(const FieldFrame &fr, const double *x, const double *z, std::size_t n,
+                               PointSample *out) const
+{
+  for (std::size_t i = 0; i < n; ++i) out[i] = impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, x[i], z[i]);
+}
+
+std::vector<double> NumericalWaveTank::dtn_eigenvalues() const
+{
+  Impl &d = *impl_;
+  d.ensure_evaluated();
+  const std::size_t n = d.eta.size();
+  const Vector<double> zero(d.laplace.n_dofs());
+  LAPACKFullMatrix<double> G(n, n), M(n, n);
+  Vector<double> phi;
+  std::vector<double> unit(n, 0.0), r;
+  for (std::size_t k = 0; k < n; ++k)
+    {
+      unit[k] = 1.0;
+      d.laplace.solve(unit, zero, phi);
+      d.laplace.surface_flux(phi, zero, r);
+      const auto m = d.mesh.surface().mass_times(unit);
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          G(i, k) = r[i];
+          M(i, k) = m[i];
+        }
+      unit[k] = 0.0;
+    }
+  // Symmetrise the round-off.
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = i + 1; k < n; ++k) G(i, k) = G(k, i) = 0.5 * (G(i, k) + G(k, i));
+  std::vector<Vector<double>> vectors(n, Vector<double>(n));
+  G.compute_generalized_eigenvalues_symmetric(M, vectors);
+  std::vector<double> lambda(n);
+  for (std::size_t i = 0; i < n; ++i) lambda[i] = G.eigenvalue(i).real();
+  std::sort(lambda.begin(), lambda.end());
+  return lambda;
+}
+
+double NumericalWaveTank::max_dtn_eigenvalue(unsigned int iterations) const
+{
+  Impl &d = *impl_;
+  d.ensure_evaluated();
+  const std::size_t n = d.eta.size();
+  const Vector<double> zero(d.laplace.n_dofs());
+  Vector<double> phi;
+  std::vector<double> v(n), r;
+  for (std::size_t j = 0; j < n; ++j) v[j] = (j % 2 ? -1.0 : 1.0) * (1.0 + 0.1 * std::sin(0.37 * j));
+  double lambda = 0;
+  for (unsigned int it = 0; it < iterations; ++it)
+    {
+      d.laplace.solve(v, zero, phi);
+      d.laplace.surface_flux(phi, zero, r); // G v
+      double vGv = 0;
+      for (std::size_t j = 0; j < n; ++j) vGv += v[j] * r[j];
+      lambda = vGv / d.mesh.surface().mass_product(v, v);
+      d.mesh.surface().solve_mass(r); // Mx^-1 G v
+      double norm = 0;
+      for (double a : r) norm = std::max(norm, std::abs(a));
+      for (std::size_t j = 0; j < n; ++j) v[j] = r[j] / norm;
+    }
+  return lambda;
+}
+
+TankTimings NumericalWaveTank::timings() const
+{
+  const auto &s = impl_->laplace.timings();
+  TankTimings t;
+  t.assembly = s.assembly;
+  t.factorization = s.factorization;
+  t.solve = s.solve;
+  t.factorizations = s.factorizations;
+  t.solves = s.solves;
+  t.total_rhs = impl_->seconds_rhs;
+  return t;
+}
+
+} // namespace hyflume::fnpt

@@ -1,0 +1,78 @@
+// Linear standing wave in a closed tank (test T3) and conservation (T13): the period against
+// linear theory omega^2 = g k tanh(k h), k = pi/L (Faltinsen & Timokha 2009, mode 1), and the
+// discrete volume int eta dx conserved to round-off by the consistent-flux kinematic condition.
+#include "fnpt/wave_tank.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using namespace hyflume::fnpt;
+
+namespace {
+struct StandingWaveRun
+{
+  double period = 0, volume_drift = 0, energy_drift = 0;
+};
+
+/// Runs mode 1 of a tank (L = 1 m, h = 1 m: kh = pi) from eta = A cos(kx), phi~ = 0 for
+/// `periods` linear periods and measures the period from the up-crossings of the mode amplitude.
+StandingWaveRun run(double amplitude, unsigned cells_x, unsigned cells_z, double steps_per_period, double periods)
+{
+  FnptConfig c;
+  c.length = 1.0;
+  c.depth = 1.0;
+  c.cells_x = cells_x;
+  c.cells_z = cells_z;
+  const double k = M_PI / c.length;
+  const double omega = std::sqrt(c.gravity * k * std::tanh(k * c.depth));
+  const double T = 2 * M_PI / omega;
+  c.time_step = T / steps_per_period;
+  c.initial_elevation = [=](double x) { return amplitude * std::cos(k * x); };
+  NumericalWaveTank tank(c);
+  const std::size_t n = tank.n_surface_nodes();
+  // Mode-1 amplitude a(t) = (2/L) int eta cos(kx) dx by the nodal quadrature of the mesh
+  // (eta at the left wall would do as well; the projection filters the other modes).
+  auto mode = [&]() {
+    double s = 0;
+    for (std::size_t j = 0; j < n; ++j) s += tank.eta()[j] * std::cos(k * tank.x()[j]);
+    return s;
+  };
+  StandingWaveRun r;
+  const double v0 = tank.volume(), e0 = tank.energy().total();
+  std::vector<double> crossings;
+  double prev_t = 0, prev_a = mode();
+  const auto steps = static_cast<std::size_t>(std::round(periods * steps_per_period));
+  for (std::size_t s = 0; s < steps; ++s)
+    {
+      tank.step();
+      const double a = mode();
+      if (prev_a < 0 && a >= 0) crossings.push_back(prev_t + (tank.time() - prev_t) * (-prev_a) / (a - prev_a));
+      prev_t = tank.time();
+      prev_a = a;
+      r.volume_drift = std::max(r.volume_drift, std::abs(tank.volume() - v0));
+    }
+  r.energy_drift = tank.energy().total() / e0 - 1.0;
+  // Linear interpolation of the crossings has error O(dt^2) per crossing, but the same at
+  // every crossing for a periodic signal: the differences are accurate.
+  r.period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+  r.volume_drift /= tank.still_water_volume();
+  return r;
+}
+} // namespace
+
+TEST(FnptStandingWave, LinearPeriodMatchesLinearTheory)
+{
+  const double k = M_PI, g = 9.81;
+  const double T = 2 * M_PI / std::sqrt(g * k * std::tanh(k));
+  // 16 x 8 Q2 cells: 64 surface nodes per wavelength; T/60.
+  const auto r = run(1e-4, 16, 8, 60, 10);
+  const double err = r.period / T - 1.0;
+  std::printf("linear standing wave kh = pi: T_h = %.8f s, T = %.8f s, T_h/T - 1 = %.3e\n", r.period, T, err);
+  std::printf("  volume drift / still-water volume = %.2e, energy drift = %.2e\n", r.volume_drift, r.energy_drift);
+  EXPECT_LT(std::abs(err), 1e-4); // the case file asks 0.1 %; the discretisation gives far better
+  EXPECT_LT(r.volume_drift, 1e-12);
+  EXPECT_LT(std::abs(r.energy_drift), 1e-4);
+}
