@@ -83,8 +83,14 @@ void declare_fnpt_parameters(ParameterHandler &prm)
 
   prm.enter_subsection("Wavemaker");
   declare(prm, "Type", "none", Patterns::Selection("none|piston|flap"), "-",
-          "Paddle at x = 0, imposed as Neumann data on its mean position (error O(stroke/wavelength)); "
-          "none: a fixed wall.");
+          "Paddle at x = 0, imposed as Neumann data (see Geometry); none: a fixed wall.");
+  declare(prm, "Geometry", "mean_position", Patterns::Selection("mean_position|moving"), "-",
+          "mean_position: the paddle condition on x = 0 (error O(stroke/wavelength)); moving (piston only): on "
+          "x = X(t), the columns x < L_m following x' = x + X(t) (1 - x/L_m), with ALE terms in the "
+          "free-surface conditions (for strokes comparable to the depth, e.g. a Goring solitary wave).");
+  declare(prm, "Mapping length", "0", Patterns::Double(0), "m",
+          "moving: length L_m over which the paddle displacement decays to 0; 0: 4 x the depth at the paddle. "
+          "The stroke must stay below 0.8 L_m.");
   declare(prm, "Hinge height", "0", Patterns::Double(0), "m", "flap: height of the hinge above the bed.");
   declare(prm, "Signal", "regular", Patterns::Selection("regular|sinusoidal|irregular|solitary|formula"), "-",
           "regular: target Wave height and Wave period through the linear transfer function; sinusoidal: "
@@ -257,6 +263,8 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
     const std::string type = prm.get("Type");
     wm.type = type == "piston" ? WavemakerType::piston : type == "flap" ? WavemakerType::flap : WavemakerType::none;
     wm.hinge_above_bed = prm.get_double("Hinge height");
+    wm.geometry = prm.get("Geometry") == "moving" ? PaddleGeometry::moving : PaddleGeometry::mean_position;
+    wm.mapping_length = prm.get_double("Mapping length");
     const std::string sig = prm.get("Signal");
     wm.signal = sig == "regular"      ? PaddleSignal::regular
                 : sig == "sinusoidal" ? PaddleSignal::sinusoidal
@@ -369,6 +377,10 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
         refuse(file, "Wavemaker/Hinge height", "is " + str(wm.hinge_above_bed) + " m, not below the still-water level (depth " +
                                                  str(d0) + " m at the paddle)",
                "0 <= hinge height < depth");
+      if (wm.geometry == PaddleGeometry::moving && wm.type != WavemakerType::piston)
+        refuse(file, "Wavemaker/Geometry", "is moving for a flap", "mean_position (the moving geometry is for a piston)");
+      if (wm.geometry == PaddleGeometry::moving && wm.mapping_length > L)
+        refuse(file, "Wavemaker/Mapping length", "is " + str(wm.mapping_length) + " m, longer than the flume", "0 < L_m <= Length");
       switch (wm.signal)
         {
         case PaddleSignal::regular:

@@ -109,6 +109,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));
 
   const auto t0 = std::chrono::steady_clock::now();
+  double probe_seconds = 0; // evaluating the probes (outside step())
   Progress progress(rs.end_time, out, opt.terminal);
   double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval;
   std::string status = "ok", message;
@@ -123,7 +124,10 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
           const double t = sim->time();
           if (t >= next_probe - 1e-12)
             {
-              out.write_probes(t, sim->probe_values());
+              const auto tp = std::chrono::steady_clock::now();
+              const auto values = sim->probe_values();
+              probe_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
+              out.write_probes(t, values);
               while (next_probe <= t + 1e-12) next_probe += rs.probe_interval;
             }
           if (rs.snapshot_interval > 0 && t >= next_snap - 1e-12)
@@ -170,8 +174,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
                         {"walls", st.seconds_walls / std::max(wall, 1e-9)},
                         {"momentum", st.seconds_forces / std::max(wall, 1e-9)},
                         {"continuity", st.seconds_continuity / std::max(wall, 1e-9)},
+                        {"wall_motion_and_damping", st.seconds_motion / std::max(wall, 1e-9)},
                         {"rest_of_step", (st.seconds_total - st.seconds_neighbour - st.seconds_walls -
-                                          st.seconds_forces - st.seconds_continuity) / std::max(wall, 1e-9)},
+                                          st.seconds_forces - st.seconds_continuity - st.seconds_motion) /
+                                             std::max(wall, 1e-9)},
+                        {"probes", probe_seconds / std::max(wall, 1e-9)},
                         {"outside_step", (wall - st.seconds_total) / std::max(wall, 1e-9)}};
   run["snapshots"] = snapshots.count();
   run["pair_interactions"] = st.pair_interactions;

@@ -103,7 +103,8 @@ void Simulation::ensure_neighbours(double dt)
     }
   // Bound on the motion of the coming step: drift with the velocity at both ends of the step plus
   // the largest shift of the last step (shifts are small and change slowly).
-  const double speed = std::max(max_speed_, max_wall_speed_);
+  // max_speed_ is relative to the tank; a fluid particle moves at most that plus the fastest wall.
+  const double speed = max_speed_ + max_wall_speed_;
   const double reach = std::sqrt(dmax2) + dt * (speed + dt * max_accel_) + 1.5 * last_max_shift_;
   if (reach > 0.5 * config_.skin * scheme_.support_radius()) rebuild_neighbours();
 }
@@ -146,7 +147,11 @@ void Simulation::step()
     step_symplectic(dt);
   if (config_.shifting) apply_shifting();
   keep_fluid_out_of_walls();
-  if (config_.damping.length > 0) apply_damping(dt);
+  if (config_.damping.length > 0)
+    {
+      ScopedTimer timer(stats_.seconds_motion);
+      apply_damping(dt);
+    }
   dt_ = dt;
   time_ += dt;
   ++stats_.steps;
@@ -288,6 +293,7 @@ void Simulation::move_walls(double t)
   // velocity and acceleration enter the boundary conditions (Adami et al. 2012, Marrone et al.
   // 2013).
   if (!walls_move()) return;
+  ScopedTimer timer(stats_.seconds_motion);
   for (auto &b : bodies_)
     if (b.motion) b.state = b.motion->at(t);
   const std::size_t n = ps_.size();
@@ -430,11 +436,25 @@ void Simulation::check_health()
   double vmax2 = 0, amax2 = 0;
   long bad = -1;
   int reason = 0;
+  // Speeds are measured relative to the tank (body 0): a tank carried at speed V is the same
+  // flow as a tank at rest (Galilean invariance), so neither the time step, the shifting
+  // coefficient (Mach number) nor the blow-up check may depend on V.
+  const Body &tank = bodies_[0];
+  const bool tank_moves = static_cast<bool>(tank.motion);
+  const double xc = tank.x0 + tank.state.dx, zc = tank.z0 + tank.state.dz;
 #pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
   for (std::size_t i = 0; i < n; ++i)
     {
       if (ps_.kind[i] != ParticleKind::fluid) continue;
-      const double v2 = ps_.u[i] * ps_.u[i] + ps_.w[i] * ps_.w[i];
+      double ur = ps_.u[i], wr = ps_.w[i];
+      if (tank_moves)
+        {
+          double vx, vz, ax, az;
+          tank.state.kinematics(ps_.x[i], ps_.z[i], xc, zc, vx, vz, ax, az);
+          ur -= vx;
+          wr -= vz;
+        }
+      const double v2 = ur * ur + wr * wr;
       const double a2 = ps_.ax[i] * ps_.ax[i] + ps_.az[i] * ps_.az[i];
       int why = 0;
       if (!std::isfinite(v2) || !std::isfinite(ps_.rho[i]) || !std::isfinite(ps_.x[i]) ||

@@ -32,6 +32,7 @@ struct RunStatistics
   std::size_t wall_reflections = 0;           // fluid particles put back out of a wall (safety net)
   double seconds_neighbour = 0;               // wall time in sorting and list building
   double seconds_walls = 0;                   // dummy-particle extrapolation
+  double seconds_motion = 0;                  // moving the walls (rigid motions) and the damping zone
   double seconds_forces = 0;                  // momentum sweeps (with density gradient, shifting)
   double seconds_continuity = 0;              // continuity sweeps
   double seconds_total = 0;                   // wall time in step()

@@ -6,12 +6,13 @@ include(GoogleTest)
 add_executable(sph_unit_tests
   sph/test_kernels.cc
   sph/test_equation_of_state.cc
-  sph/test_neighbour_search.cc)
+  sph/test_neighbour_search.cc
+  sph/test_motion.cc)
 target_link_libraries(sph_unit_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
 gtest_discover_tests(sph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
 
 # Physics checks at coarse resolution against analytic references and conservation laws.
-add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc)
+add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc)
 target_link_libraries(sph_physics_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
 gtest_discover_tests(sph_physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics")
 

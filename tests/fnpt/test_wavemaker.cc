@@ -59,3 +59,43 @@ TEST(FnptWavemaker, PaddleInflowReachesTheSurfaceExactly)
         }
     }
 }
+
+// Moving-paddle geometry (design notes §1.3, `moving`): the water between the paddle face
+// x = X(t) and the far wall keeps its volume, int_X^L (eta + h) dx = L h, while the piston pushes
+// a volume X h into the surface (the ALE rates d eta_j/dt = eta_t + x_j' eta_x on columns that
+// move with the paddle). The piston stroke here (0.3 m in a 1 m depth) is large; the
+// consistent flux (Mx eta_t = r_Gamma on the current nodes) keeps the volume to round-off.
+TEST(FnptWavemaker, MovingPistonConservesTheWaterVolume)
+{
+  FnptConfig c;
+  c.length = 6;
+  c.depth = 1;
+  c.cells_x = 30;
+  c.cells_z = 4;
+  c.time_step = 0.02;
+  c.wavemaker.type = WavemakerType::piston;
+  c.wavemaker.geometry = PaddleGeometry::moving;
+  c.wavemaker.mapping_length = 3;
+  class Push : public hyflume::waves::PaddleMotion
+  {
+  public: // X = 0.15 (1 - cos t): from rest, 0.3 m forward at t = pi
+    double position(double t) const override { return 0.15 * (1 - std::cos(t)); }
+    double velocity(double t) const override { return 0.15 * std::sin(t); }
+    double acceleration(double t) const override { return 0.15 * std::cos(t); }
+  };
+  auto paddle = std::make_shared<Push>();
+  NumericalWaveTank tank(c, paddle);
+  const double V0 = c.length * c.depth;
+  double worst = 0;
+  while (tank.time() < M_PI)
+    {
+      tank.step();
+      const double V = tank.volume() + tank.still_water_volume();
+      worst = std::max(worst, std::abs(V - V0));
+      // The paddle face is the first surface node.
+      ASSERT_NEAR(tank.x().front(), paddle->position(tank.time()), 1e-12);
+    }
+  // The displaced volume is 0.3 m^3; the mean-position condition would "lose" it entirely.
+  EXPECT_LT(worst, 1e-9 * V0) << "volume drift " << worst;
+  EXPECT_GT(tank.volume(), 0.29); // the surface rose by the pushed volume
+}

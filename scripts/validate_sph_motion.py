@@ -1,0 +1,503 @@
+#!/usr/bin/python3
+"""Validation of the SPH solver in motion (issue 3): standing wave, linear / resonant / random
+sloshing, SPHERIC benchmark 10, the regular-wave piston flume and the solitary-wave run-up.
+
+Each case is run with `hyflume run` (single-threaded by default, so that two validations can share
+the machine) into docs/validation/work/motion/<run>/ (a finished run is reused), then compared
+with its independent reference; figures, results.json and README.md land in
+docs/validation/sph_<case>/.
+
+usage: validate_sph_motion.py [--build build] [--threads 1] [--only standing_wave,sloshing_linear,...]
+                              [--analyse-only]
+References (all independent of this code):
+  standing   linear standing wave: omega^2 = g k tanh(k d); viscous decay of the kinetic energy
+             exp(-4 nu k^2 t), nu = alpha c0 h / 8 (seed eq. 5.11; Monaghan 2005)
+  sloshing   linear analytic sloshing of a horizontally excited tank (seed eqs. 5.6-5.9, Faltinsen
+             1978), printed by `hyflume reference sloshing` (waves::LinearSloshingTank, tested
+             against an independent Runge-Kutta integration of the modal equations)
+  spheric10  SPHERIC benchmark 10 experiment (water, low filling), ../shared/refdata
+  flume      linear piston transfer function (Dean & Dalrymple 1984, seed eq. 3.53), linear
+             dispersion, Goda & Suzuki (1976) two-gauge reflection analysis
+  solitary   Su & Mirie (1980) third-order run-up R/d = 2e + e^2/2 + 3e^3/4; celerity sqrt(g(d+H))
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+from refdata import probes, refdata, run_info  # noqa: E402
+
+import numpy as np  # noqa: E402
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+G = 9.81
+WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
+
+# name -> (case file, --set overrides). The same list is what was run for the committed numbers.
+OMEGA1 = float(np.sqrt(G * np.pi / 2 * np.tanh(np.pi / 2)))  # 2 m tank, 1 m deep
+RUNS = {
+    "standing_50": ("standing_wave", []),
+    "standing_100": ("standing_wave", ["SPH/Particle spacing=0.01", "Time/End time=7"]),
+    "sloshing_lin_50": ("sloshing_linear", ["Time/End time=20"]),
+    "sloshing_lin_100": ("sloshing_linear", ["SPH/Particle spacing=0.01"]),
+    "sloshing_below_50": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=1.8780"]),
+    # at resonance a = 0.05 m grows into violent sloshing (the run stops at 12.2 s, see the report):
+    # the spectrum at omega_1 uses a = 0.01 m
+    "sloshing_at_50": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=3.7560"]),
+    "sloshing_at_50_a01": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=3.7560",
+                                               "Tank motion/Amplitude=0.01"]),
+    "sloshing_above_50": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=5.6340"]),
+    "solitary_01": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.05"]),
+    "solitary_02": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1"]),
+    "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
+    "flume_25": ("wave_flume_regular", []),
+    "spheric10": ("sloshing_spheric10", []),
+    "resonant": ("sloshing_resonant", []),
+    "random": ("sloshing_random", []),
+}
+
+
+class MissingRun(Exception):
+    pass
+
+
+ANALYSE_ONLY = False
+
+
+def run(build, name, threads):
+    out = os.path.join(WORK, name)
+    info = os.path.join(out, "run.json")
+    if os.path.exists(info) and run_info(out).get("status") == "ok":
+        return out
+    if ANALYSE_ONLY:
+        raise MissingRun(name)
+    case, sets = RUNS[name]
+    cmd = [os.path.join(build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", case + ".prm"),
+           "--out", out, "--threads", str(threads), "--set", "Time/Snapshot interval=0"]
+    for s in sets:
+        cmd += ["--set", s]
+    print("running", " ".join(cmd), flush=True)
+    with open(out + ".log", "w") as log:
+        subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, check=False)
+    return out
+
+
+def params(out):
+    return run_info(out)["parameters"]
+
+
+def cost(out):
+    i = run_info(out)
+    keys = ["wall_seconds", "steps", "particles", "particle_steps_per_second", "threads", "time_shares",
+            "wall_seconds_per_simulated_second"]
+    return {k: i.get(k) for k in keys if k in i}
+
+
+def report_dir(case):
+    d = os.path.join(ROOT, "docs", "validation", "sph_" + case)
+    os.makedirs(d, exist_ok=True)
+    return d
+
+
+def zero_up_crossings(t, y):
+    s = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
+    return t[s] - y[s] * (t[s + 1] - t[s]) / (y[s + 1] - y[s])
+
+
+def local_maxima(t, y):
+    i = np.where((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
+    # parabolic refinement
+    tm, ym = [], []
+    for k in i:
+        a, b, c = y[k - 1], y[k], y[k + 1]
+        den = a - 2 * b + c
+        off = 0.5 * (a - c) / den if den != 0 else 0.0
+        tm.append(t[k] + off * (t[k + 1] - t[k]))
+        ym.append(b - 0.25 * (a - c) * off)
+    return np.array(tm), np.array(ym)
+
+
+def write_report(case, title, intro, rows, notes, results):
+    d = report_dir(case)
+    with open(os.path.join(d, "results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    with open(os.path.join(d, "README.md"), "w") as f:
+        f.write(f"# {title}\n\n{intro}\n\nGenerated by `scripts/validate_sph_motion.py --only {case}`.\n\n")
+        f.write("| check | SPH | reference | criterion | met |\n|---|---|---|---|---|\n")
+        for r in rows:
+            f.write("| " + " | ".join(str(c) for c in r) + " |\n")
+        f.write("\n" + notes + "\n")
+
+
+# ---------------------------------------------------------------------------------------------
+def standing(build, threads):
+    rows, res = [], {}
+    fig, ax = plt.subplots(2, 1, figsize=(8, 7))
+    L, d, a = 2.0, 1.0, 0.1
+    k = np.pi / L
+    omega = np.sqrt(G * k * np.tanh(k * d))
+    T = 2 * np.pi / omega
+    for name, n in (("standing_50", 50), ("standing_100", 100)):
+        out = run(build, name, threads)
+        p, pr = probes(out), params(out)
+        t, eta = p["t"], p["left"] - d
+        up = zero_up_crossings(t, eta - np.mean(eta))
+        Tm = float(np.mean(np.diff(up))) if len(up) > 2 else float("nan")
+        err = Tm / T - 1
+        # viscous decay: kinetic energy E_k ~ exp(-4 nu k^2 t) [1 + cos(2 omega t)] (seed eq. 5.11)
+        ek = p["kinetic_energy"]
+        tm, ym = local_maxima(t, ek)
+        keep = ym > 0.2 * ek.max()
+        rate = float(-np.polyfit(tm[keep], np.log(ym[keep]), 1)[0]) if keep.sum() >= 2 else float("nan")
+        h = float(run_info(out)["derived"]["smoothing_length"])
+        alpha = float(pr["SPH"]["Artificial viscosity"])
+        c0 = float(run_info(out)["derived"]["sound_speed"])
+        nu = alpha * c0 * h / 8
+        rate_th = 4 * nu * k * k
+        rows.append((f"period, depth/dp = {n}", f"{Tm:.4f} s ({100 * err:+.2f} %)", f"{T:.4f} s (linear)",
+                     "within 1 %", "yes" if abs(err) < 0.01 else "**no**"))
+        rows.append((f"kinetic-energy decay rate, depth/dp = {n}", f"{rate:.4f} 1/s",
+                     f"4 nu k^2 = {rate_th:.4f} 1/s (nu = alpha c0 h / 8 = {nu:.2e} m^2/s)", "reported", "-"))
+        res[name] = {"period": Tm, "period_linear": T, "period_error": err, "decay_rate": rate,
+                     "decay_rate_viscous_law": rate_th, "nu": nu, "cost": cost(out)}
+        ax[0].plot(t, eta, label=f"SPH depth/dp = {n}")
+        ax[1].semilogy(t, ek / ek[0], label=f"SPH depth/dp = {n}")
+        ax[1].semilogy(t, np.exp(-rate_th * t) * (1 + np.cos(2 * omega * t)) / 2, "--", lw=0.8,
+                       label=f"eq. 5.11, nu = {nu:.1e}")
+    # eta = -a cos(k x) sin(omega t) from the potential of seed eq. 5.10 (flat surface at t = 0)
+    ax[0].plot(t, -a * np.cos(k * 0.05) * np.sin(omega * t), "k:", lw=0.8, label="linear theory")
+    ax[0].set_ylabel("eta at x = 0.05 m [m]")
+    ax[0].legend(fontsize=8)
+    ax[1].set_ylabel("E_k / E_k(0)")
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylim(1e-3, 2)
+    ax[1].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("standing_wave"), "standing_wave.png"), dpi=110)
+    write_report("standing_wave", "SPH standing wave (cases/standing_wave.prm)",
+                 "Tank 2 m, depth 1 m, first mode with amplitude a = 0.1 m (kA = 0.157), started from the "
+                 "linear velocity field with a flat surface (seed §5.3.2, eq. 5.10); no forcing.",
+                 rows, "The gauge at x = 0.05 m (water-column height) is the elevation; the period is the mean "
+                 "interval of its zero up-crossings. The decay rate is fitted to the maxima of the kinetic "
+                 "energy; eq. 5.11 accounts for the artificial viscosity only (the delta-SPH diffusion and the "
+                 "particle disorder add to it). Figure: `standing_wave.png`.", res)
+
+
+def sloshing_reference(build, omega, x, t_end, a=0.05, L=2.0, d=1.0):
+    cmd = [os.path.join(build, "app", "hyflume"), "reference", "sloshing", "--length", str(L), "--depth", str(d),
+           "--amplitude", str(a), "--omega", str(omega), "--x", str(x), "--t-end", str(t_end), "--dt", "0.005"]
+    txt = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    rows = [r.split(",") for r in txt.strip().splitlines() if r and not r.startswith("#")]
+    head = rows[0]
+    data = np.array([[float(v) for v in r] for r in rows[1:]])
+    return {h: data[:, i] for i, h in enumerate(head)}
+
+
+def sloshing(build, threads):
+    rows, res = [], {}
+    d = 1.0
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7))
+    for name, n in (("sloshing_lin_50", 50), ("sloshing_lin_100", 100)):
+        out = run(build, name, threads)
+        p = probes(out)
+        omega = float(params(out)["Tank motion"]["Angular frequency"])
+        ref = sloshing_reference(build, omega, 0.05, 20)
+        m = p["t"] <= 10
+        er = np.interp(p["t"][m], ref["t"], ref["eta"])
+        es = p["left"][m] - d
+        l2 = float(np.sqrt(np.sum((es - er) ** 2) / np.sum(er ** 2)))
+        rows.append((f"left-wall elevation, 0-10 s, depth/dp = {n}", f"normalised L2 error {100 * l2:.1f} %",
+                     "linear analytic (seed eqs. 5.6-5.9)", "within 10 % at depth/dp = 100",
+                     ("yes" if l2 < 0.10 else "**no**") if n == 100 else "-"))
+        res[name] = {"l2": l2, "cost": cost(out)}
+        ax[0].plot(p["t"], p["left"] - d, lw=1, label=f"SPH depth/dp = {n}")
+    ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic")
+    ax[0].set_xlim(0, 20)
+    ax[0].set_xlabel("t [s]")
+    ax[0].set_ylabel("eta at x = 0.05 m [m]")
+    ax[0].legend(fontsize=8)
+    # spectra below, at and above the first natural frequency (seed Fig. 5.11)
+    spectra = {}
+    for name in ("sloshing_below_50", "sloshing_lin_50", "sloshing_at_50_a01", "sloshing_above_50"):
+        out = run(build, name, threads)
+        p = probes(out)
+        omega = float(params(out)["Tank motion"]["Angular frequency"])
+        t, e = p["t"], p["left"] - d
+        m = t >= 2.0
+        dt = float(np.median(np.diff(t)))
+        tt = np.arange(t[m][0], t[m][-1], dt)
+        ee = np.interp(tt, t, e)
+        ee = (ee - ee.mean()) * np.hanning(len(ee))
+        amp = 2 * np.abs(np.fft.rfft(ee)) / np.sum(np.hanning(len(ee)))
+        w = 2 * np.pi * np.fft.rfftfreq(len(ee), dt)
+        peak = float(w[np.argmax(amp)])
+        spectra[name] = {"omega_h": omega, "omega_h_over_omega1": omega / OMEGA1, "spectral_peak": peak,
+                         "peak_over_omega1": peak / OMEGA1}
+        a_h = float(params(out)["Tank motion"]["Amplitude"])
+        spectra[name]["amplitude"] = a_h
+        ax[1].semilogy(w / OMEGA1, amp, lw=1, label=f"omega_h = {omega / OMEGA1:.2f} omega_1, a = {a_h} m")
+    for k, lab in ((1, "omega_1"), (3, "omega_3")):
+        wk = np.sqrt(G * k * np.pi / 2 * np.tanh(k * np.pi / 2))
+        ax[1].axvline(wk / OMEGA1, color="k", ls=":", lw=0.8)
+        ax[1].text(wk / OMEGA1, 1e-5, lab, fontsize=8)
+    ax[1].set_xlim(0, 3)
+    ax[1].set_ylim(1e-5, 1)
+    ax[1].set_xlabel("omega / omega_1")
+    ax[1].set_ylabel("amplitude spectrum of eta [m]")
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("sloshing_linear"), "sloshing_linear.png"), dpi=110)
+    res["spectra"] = spectra
+    for k, v in spectra.items():
+        rows.append((f"spectral peak, omega_h = {v['omega_h_over_omega1']:.2f} omega_1 (2-20 s)",
+                     f"{v['peak_over_omega1']:.2f} omega_1", "seed Fig. 5.11: the excitation below omega_1, "
+                     "omega_1 at resonance", "plotted", "-"))
+    write_report("sloshing_linear", "SPH linear sloshing (cases/sloshing_linear.prm)",
+                 "Tank 2 m, depth 1 m, X = a sin(omega_h t), a = 0.05 m, omega_h = 0.7 omega_1 (seed §5.4.1); "
+                 "spectra also at 0.5, 1.0 and 1.5 omega_1 (seed Fig. 5.11), depth/dp = 50.",
+                 rows, "Elevation from the water-column gauge at x = 0.05 m of the tank frame. "
+                 "Figure: `sloshing_linear.png` (time series and spectra).", res)
+
+
+def resonant_and_random(build, threads):
+    rows, res = [], {}
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7))
+    out = run(build, "resonant", threads)
+    p = probes(out)
+    pr = params(out)["Tank motion"]
+    L, d = 1.0, 0.163
+    ref = sloshing_reference(build, float(pr["Angular frequency"]), 0.02, 10, a=float(pr["Amplitude"]), L=L, d=d)
+    ax[0].plot(p["t"], p["left"] - d, lw=1, label="SPH")
+    ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic (resonance: linear growth)")
+    ax[0].set_ylabel("eta at x = 0.02 m [m]")
+    ax[0].set_xlabel("t [s]")
+    ax[0].legend(fontsize=8)
+    tm, ym = local_maxima(p["t"], p["left"] - d)
+    res["resonant"] = {"crest_times": tm.tolist()[:40], "crests": ym.tolist()[:40], "cost": cost(out)}
+    rows.append(("resonant: largest left-wall crest, 0-10 s", f"{float(np.max(p['left'] - d)):.4f} m",
+                 f"linear analytic {float(np.max(ref['eta'])):.4f} m (no amplitude limit)", "growth plotted; "
+                 "cross-validation with the FNPT tank", "-"))
+    out = run(build, "random", threads)
+    p = probes(out)
+    ax[1].plot(p["t"], p["left"] - 1.0, lw=1, label="SPH, left wall")
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel("eta [m]")
+    ax[1].legend(fontsize=8)
+    res["random"] = {"max_eta": float(np.max(p["left"] - 1.0)), "cost": cost(out)}
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("sloshing_resonant"), "sloshing_resonant_random.png"), dpi=110)
+    write_report("sloshing_resonant", "SPH resonant and random sloshing",
+                 "Resonant: tank 1 m, depth 0.163 m, a = 0.03 d at omega_1 (seed §5.3.3). Random: tank 2 m, "
+                 "depth 1 m, Bretschneider tank motion (seed §5.4.2, eqs. 5.3-5.5), seeded.", rows,
+                 "Figure: `sloshing_resonant_random.png`.", res)
+
+
+def spheric10(build, threads):
+    out = run(build, "spheric10", threads)
+    p = probes(out)
+    ex = refdata("spheric_test10_sloshing_pressure_water_lowfill_exp.csv")
+    order = np.argsort(ex["time_s"], kind="stable")
+    te, pe = ex["time_s"][order], ex["pressure_Pa"][order]
+    # the first four impact peaks of the experiment: largest pressure in each half-period window
+    # of the roll motion around the expected impacts (the tank rolls with T = 1.63 s; impacts on the
+    # left wall every period), found from the experiment itself
+    windows = [(1.5, 3.0), (3.2, 4.7), (4.8, 6.3), (6.4, 8.0)]
+    rows, peaks = [], []
+    for a, b in windows:
+        me = (te >= a) & (te < b)
+        ie = np.argmax(pe[me])
+        t_exp, p_exp = float(te[me][ie]), float(pe[me][ie])
+        ms = (p["t"] >= t_exp - 0.4) & (p["t"] < t_exp + 0.4)
+        isim = np.argmax(p["sensor"][ms])
+        t_sph, p_sph = float(p["t"][ms][isim]), float(p["sensor"][ms][isim])
+        peaks.append({"t_exp": t_exp, "p_exp": p_exp, "t_sph": t_sph, "p_sph": p_sph})
+    for k, q in enumerate(peaks):
+        e = q["t_sph"] / q["t_exp"] - 1
+        rows.append((f"impact {k + 1}: time", f"{q['t_sph']:.3f} s ({100 * e:+.1f} %)", f"{q['t_exp']:.3f} s",
+                     "within 5 %", "yes" if abs(e) < 0.05 else "**no**"))
+    me, ms = np.mean([q["p_exp"] for q in peaks]), np.mean([q["p_sph"] for q in peaks])
+    rows.append(("mean of the four peak pressures", f"{ms:.0f} Pa ({100 * (ms / me - 1):+.1f} %)", f"{me:.0f} Pa",
+                 "within 30 %", "yes" if abs(ms / me - 1) < 0.3 else "**no**"))
+    fig, ax = plt.subplots(figsize=(10, 4))
+    ax.plot(te, pe, ".", ms=2, color="0.5", label="experiment (SPHERIC 10)")
+    ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH")
+    for q in peaks:
+        ax.plot(q["t_exp"], q["p_exp"], "kv")
+        ax.plot(q["t_sph"], q["p_sph"], "r^")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("p [Pa]")
+    ax.set_xlim(0, 8)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("sloshing_spheric10"), "pressure.png"), dpi=110)
+    write_report("sloshing_spheric10", "SPH SPHERIC benchmark 10 (cases/sloshing_spheric10.prm)",
+                 "Roll sloshing, water, low filling (93 mm) in a 0.9 m x 0.508 m tank, roll time series of the "
+                 "experiment about the centre of the tank bottom; pressure at the left-wall sensor (z = 93 mm).",
+                 rows, "The experimental peaks are the largest pressures in four windows, one per impact on the "
+                 "left wall; the SPH peak is the largest within 0.4 s of it. Figure: `pressure.png`.",
+                 {"peaks": peaks, "cost": cost(out)})
+
+
+def piston_transfer(kh):
+    return 2 * (np.cosh(2 * kh) - 1) / (np.sinh(2 * kh) + 2 * kh)
+
+
+def wavenumber(omega, d):
+    k = omega * omega / G
+    for _ in range(100):
+        f = G * k * np.tanh(k * d) - omega ** 2
+        df = G * np.tanh(k * d) + G * k * d / np.cosh(k * d) ** 2
+        k -= f / df
+    return k
+
+
+def harmonic(t, y, omega, t0, t1):
+    """Amplitude and phase of the component at omega by least squares over an integer number of periods."""
+    T = 2 * np.pi / omega
+    t1 = t0 + np.floor((t1 - t0) / T) * T
+    m = (t >= t0) & (t <= t1)
+    A = np.column_stack([np.cos(omega * t[m]), np.sin(omega * t[m]), np.ones(m.sum())])
+    c, *_ = np.linalg.lstsq(A, y[m], rcond=None)
+    return complex(c[0], -c[1])  # y = Re(C e^{i omega t})
+
+
+def flume(build, threads):
+    out = run(build, "flume_25", threads)
+    p = probes(out)
+    pr = params(out)
+    S, omega, d = float(pr["Wavemaker"]["Stroke"]), float(pr["Wavemaker"]["Angular frequency"]), 1.0
+    x0 = float(pr["Wavemaker"]["Position"])
+    k = wavenumber(omega, d)
+    Lw, c_lin = 2 * np.pi / k, omega / k
+    H_lin = piston_transfer(k * d) * S
+    t0, t1 = 18.0, 30.0
+    rows, res = [], {"cost": cost(out)}
+    comps = {}
+    for g in ("G2L", "G2.5L", "G3L", "R1", "R2"):
+        comps[g] = harmonic(p["t"], p[g] - d, omega, t0, t1)
+    for g in ("G2L", "G2.5L", "G3L"):
+        H = 2 * abs(comps[g])
+        rows.append((f"wave height at {g}", f"{H:.4f} m ({100 * (H / H_lin - 1):+.1f} %)",
+                     f"{H_lin:.4f} m (H/S = {H_lin / S:.3f})", "within 5 %", "yes" if abs(H / H_lin - 1) < 0.05 else "**no**"))
+        res[g] = {"H": H, "H_linear": H_lin}
+    xg = {"G2L": 10.82, "G3L": 16.08}
+    dphi = np.angle(comps["G2L"]) - np.angle(comps["G3L"])
+    dx = xg["G3L"] - xg["G2L"]
+    # unwrap: the phase lag over dx is k dx + 2 pi n; pick n closest to linear theory
+    n = np.round((k * dx - dphi) / (2 * np.pi))
+    kk = (dphi + 2 * np.pi * n) / dx
+    c = omega / kk
+    rows.append(("phase speed G2L-G3L", f"{c:.4f} m/s ({100 * (c / c_lin - 1):+.1f} %)", f"{c_lin:.4f} m/s (linear)",
+                 "within 3 %", "yes" if abs(c / c_lin - 1) < 0.03 else "**no**"))
+    # Goda & Suzuki (1976): eta_j = Re[(a_I e^{-i k x_j} + a_R e^{i k x_j}) e^{i omega t}]
+    x1, x2 = 11.0, 12.3
+    A1, A2 = comps["R1"], comps["R2"]
+    M = np.array([[np.exp(-1j * k * x1), np.exp(1j * k * x1)], [np.exp(-1j * k * x2), np.exp(1j * k * x2)]])
+    aI, aR = np.linalg.solve(M, np.array([A1, A2]))
+    Kr = abs(aR) / abs(aI)
+    rows.append(("reflection coefficient (Goda & Suzuki, gauges 11.0 / 12.3 m)", f"K_r = {100 * Kr:.1f} %", "-",
+                 "below 10 %", "yes" if Kr < 0.10 else "**no**"))
+    res.update({"phase_speed": c, "phase_speed_linear": c_lin, "Kr": Kr, "incident_H": 2 * abs(aI),
+                "wavelength": Lw})
+    fig, ax = plt.subplots(figsize=(10, 4))
+    for g in ("G2L", "G3L"):
+        ax.plot(p["t"], p[g] - d, lw=0.8, label=f"SPH {g}")
+    ax.axhline(H_lin / 2, color="k", ls=":", lw=0.8, label="linear H/2")
+    ax.axhline(-H_lin / 2, color="k", ls=":", lw=0.8)
+    ax.axvspan(t0, t1, color="0.9")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("eta [m]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("wave_flume_regular"), "gauges.png"), dpi=110)
+    write_report("wave_flume_regular", "SPH regular-wave piston flume (cases/wave_flume_regular.prm)",
+                 f"Depth 1 m, piston stroke {S} m, omega = {omega} rad/s (seed §3.15; kh = {k * d:.3f}, "
+                 f"wavelength {Lw:.3f} m), paddle face at x = {x0} m, damping zone 16.4-24.3 m; "
+                 f"depth/dp = {d / float(pr['SPH']['Particle spacing']):.0f}. First harmonic fitted over "
+                 f"{t0}-{t1} s.", rows, "Figure: `gauges.png` (grey: analysis window).", res)
+
+
+def solitary(build, threads):
+    rows, res = [], {}
+    d = 0.5
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    eps_list, R_list = [], []
+    for name in ("solitary_01", "solitary_02", "solitary_03"):
+        out = run(build, name, threads)
+        p = probes(out)
+        Ht = float(params(out)["Wavemaker"]["Wave height"])
+        t = p["t"]
+        crest = {}
+        for g in ("G1", "G2"):
+            # first crest only: before the reflected wave comes back
+            e = p[g] - d
+            i = int(np.argmax(e))
+            tm, ym = local_maxima(t[i - 3:i + 4], e[i - 3:i + 4])
+            crest[g] = (float(tm[0]), float(ym[0])) if len(tm) else (float(t[i]), float(e[i]))
+        c = 2.0 / (crest["G2"][0] - crest["G1"][0])
+        Hm = 0.5 * (crest["G1"][1] + crest["G2"][1])
+        c_th = np.sqrt(G * (d + Hm))
+        eps = Hm / d
+        R = float(np.max(p["wall"])) - d
+        R_th = d * (2 * eps + eps ** 2 / 2 + 0.75 * eps ** 3)
+        et = Ht / d
+        R_th_target = d * (2 * et + et ** 2 / 2 + 0.75 * et ** 3)
+        rows.append((f"H/d = {et:.1f}: incident height (G1, G2)", f"{Hm / d:.3f} d", f"target {et:.3f} d", "reported", "-"))
+        rows.append((f"H/d = {et:.1f}: celerity G1-G2", f"{c:.4f} m/s ({100 * (c / c_th - 1):+.1f} %)",
+                     f"sqrt(g(d+H)) = {c_th:.4f} m/s (measured H)", "within 2 %", "yes" if abs(c / c_th - 1) < 0.02 else "**no**"))
+        rows.append((f"H/d = {et:.1f}: maximum run-up R/d", f"{R / d:.4f} ({100 * (R / R_th - 1):+.1f} %)",
+                     f"Su & Mirie {R_th / d:.4f} (measured H; target H: {R_th_target / d:.4f})", "within 5 %",
+                     "yes" if abs(R / R_th - 1) < 0.05 else "**no**"))
+        res[name] = {"H_target": Ht, "H_measured": Hm, "celerity": c, "celerity_theory": c_th, "runup": R,
+                     "runup_su_mirie": R_th, "runup_su_mirie_target": R_th_target, "cost": cost(out)}
+        ax[0].plot(t, p["G2"] - d, lw=0.8, label=f"G2, H/d = {et:.1f}")
+        eps_list.append(eps)
+        R_list.append(R / d)
+    e = np.linspace(0, 0.35, 50)
+    ax[1].plot(e, 2 * e + e ** 2 / 2 + 0.75 * e ** 3, "k-", label="Su & Mirie (1980)")
+    ax[1].plot(eps_list, R_list, "ro", label="SPH")
+    ax[1].set_xlabel("H/d (incident, measured)")
+    ax[1].set_ylabel("R/d")
+    ax[1].legend()
+    ax[0].set_xlabel("t [s]")
+    ax[0].set_ylabel("eta [m]")
+    ax[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(report_dir("solitary_wall"), "runup.png"), dpi=110)
+    write_report("solitary_wall", "SPH solitary-wave run-up on a vertical wall (cases/solitary_wall.prm)",
+                 "Goring piston paddle (seed eqs. 4.5-4.6), depth 0.5 m, wall at 14 m, depth/dp = 25; gauges at "
+                 "7 and 9 m; run-up = highest fluid particle within 2 dp of the wall.", rows,
+                 "Figure: `runup.png`.", res)
+
+
+CASES = {"standing_wave": standing, "sloshing_linear": sloshing, "sloshing_resonant": resonant_and_random,
+         "sloshing_spheric10": spheric10, "wave_flume_regular": flume, "solitary_wall": solitary}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--only", default=",".join(CASES))
+    ap.add_argument("--analyse-only", action="store_true", help="only analyse finished runs")
+    a = ap.parse_args()
+    global ANALYSE_ONLY
+    ANALYSE_ONLY = a.analyse_only
+    os.makedirs(WORK, exist_ok=True)
+    for c in a.only.split(","):
+        print("==", c, flush=True)
+        try:
+            CASES[c](a.build, a.threads)
+        except MissingRun as e:
+            print(f"   skipped: run {e} has not finished")
+
+
+if __name__ == "__main__":
+    main()
