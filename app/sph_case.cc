@@ -73,6 +73,10 @@ void declare_sph_parameters(ParameterHandler &prm)
           "Largest shift of a particle in one step, as a fraction of the particle spacing.");
   declare(prm, "Wall velocity", "no_slip", Patterns::Selection("no_slip|free_slip"), "-",
           "Velocity condition of the dummy-particle walls in the viscous term.");
+  declare(prm, "Wall model", "dummy", Patterns::Selection("dummy|ghost"), "-",
+          "Tank walls as layers of dummy particles (Adami et al. 2012 pressure, Marrone et al. 2013 "
+          "velocity) or as ghost particles mirrored from the fluid across each wall and corner (seed "
+          "thesis section 4.2, eqs. 4.1-4.2; moving tanks included). A wavemaker paddle is always dummy.");
   declare(prm, "Wall layers", "0", Patterns::Integer(0, 20), "-",
           "Rows of dummy particles; 0: enough to cover the kernel support.");
   declare(prm, "Neighbour skin", "0.3", Patterns::Double(0, 2), "-",
@@ -260,6 +264,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.wall_condition = prm.get("Wall velocity") == "no_slip" ? sph::WallVelocityCondition::no_slip
                                                              : sph::WallVelocityCondition::free_slip;
   c.wall_layers = prm.get_integer("Wall layers");
+  c.wall_model = prm.get("Wall model") == "ghost" ? sph::WallModel::ghost : sph::WallModel::dummy;
   c.skin = prm.get_double("Neighbour skin");
   c.max_density_deviation = prm.get_double("Maximum density deviation");
   prm.enter_subsection("Time stepping");

@@ -25,11 +25,13 @@ from refdata import probes, run_info  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def run(build, out, h_over_dp, end, threads):
+def run(build, out, h_over_dp, end, threads, extra=()):
     cmd = [os.path.join(build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", "dambreak_zhou.prm"),
            "--out", out, "--threads", str(threads),
            "--set", f"SPH/Particle spacing={0.6 / h_over_dp}", "--set", f"Time/End time={end}",
            "--set", "Time/Snapshot interval=0", "--set", "Time/Probe interval=0.001"]
+    for e in extra:
+        cmd += ["--set", e]
     subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
     return run_info(out)
 
@@ -50,12 +52,17 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")
     ap.add_argument("--force", action="store_true")
+    ap.add_argument("--motion-overhead", action="store_true",
+                    help="only measure the cost of moving walls and probes (issue 3, section 5)")
     a = ap.parse_args()
     load = os.getloadavg()[0]
     if load > 0.5 and not a.force:
         raise SystemExit(f"load average {load:.2f}: something else is running; refusing to time (--force)")
     threads = os.cpu_count()
     results = {"machine": os.uname().nodename, "cpus": threads, "runs": []}
+    if a.motion_overhead:
+        motion_overhead(a, threads)
+        return
     with tempfile.TemporaryDirectory() as tmp:
         for n in [int(v) for v in a.resolutions.split(",")]:
             out = os.path.join(tmp, f"full_{n}")
@@ -82,6 +89,34 @@ def main():
     with open(a.out, "w") as f:
         json.dump(results, f, indent=2)
     print(f"wrote {a.out}")
+
+
+def motion_overhead(a, threads):
+    """The same dam break (H/dp = 60, 0.5 s) with fixed walls; with the tank moving (a formula motion
+    of amplitude 1e-9 m: the same flow, but every wall particle is placed and its kinematics
+    evaluated at every stage); and moving plus 20 probes (10 gauges, 10 pressure points, one force
+    segment, sampled every step). Reports particle-steps per second and the overhead of each."""
+    n, end = 60, 0.5
+    probes = ["Probes/Gauges=" + "; ".join(f"g{k}: {0.1 + 0.3 * k:.2f}" for k in range(10)),
+              "Probes/Pressure=" + "; ".join(f"p{k}: 3.22, {0.02 + 0.05 * k:.2f}" for k in range(10)),
+              "Probes/Forces=wall: 3.22, 0, 3.22, 0.6", "Time/Probe interval=1e-6"]
+    variants = {"fixed": [], "moving": ["Tank motion/Type=formula", "Tank motion/Horizontal=1e-9*sin(t)"]}
+    variants["moving_with_probes"] = variants["moving"] + probes
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, extra in variants.items():
+            info = run(a.build, os.path.join(tmp, name), n, end, threads, extra)
+            out[name] = {k: info.get(k) for k in ("status", "steps", "wall_seconds", "particle_steps_per_second",
+                                                   "time_shares", "particles")}
+            print(name, json.dumps(out[name]), flush=True)
+    base = out["fixed"]["particle_steps_per_second"]
+    for name in ("moving", "moving_with_probes"):
+        out[name]["slowdown"] = base / out[name]["particle_steps_per_second"] - 1
+    path = os.path.join(os.path.dirname(a.out), "motion_overhead.json")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(out, f, indent=2)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -14,6 +14,10 @@ namespace hyflume::sph {
 
 enum class TimeIntegrator { symplectic, rk4 };
 enum class WallVelocityCondition { no_slip, free_slip };
+/// How the tank walls are represented: layers of dummy particles (Adami et al. 2012 pressure,
+/// Marrone et al. 2013 velocity) or ghost particles mirrored from the fluid across each wall
+/// (seed §4.2, eqs. 4.1-4.2). The wavemaker paddle is always a dummy-particle plate.
+enum class WallModel { dummy, ghost };
 enum class ProbeType { pressure, gauge, front, force, runup };
 enum class WavemakerType { none, piston, flap };
 /// Frame a probe is given in: the tank's (fixed to the tank walls, which may move) or the
@@ -76,6 +80,7 @@ struct SphConfig
   bool shifting = true;    // delta+-SPH particle shifting (Sun et al. 2017)
   double shifting_max = 0.1; // cap of the shift per step, as a fraction of dp
   WallVelocityCondition wall_condition = WallVelocityCondition::no_slip;
+  WallModel wall_model = WallModel::dummy;
 
   // Time integration
   TimeIntegrator integrator = TimeIntegrator::symplectic;

@@ -42,7 +42,7 @@ void extrapolate_walls(ParticleSet &ps, const NeighbourList &nl, const Neighbour
 #pragma omp parallel for schedule(static, 64)
   for (std::size_t i = 0; i < n; ++i)
     {
-      if (ps.kind[i] != ParticleKind::wall) continue;
+      if (ps.kind[i] != ParticleKind::wall || ps.ghost_of[i] >= 0) continue; // ghosts: Simulation
       // Pressure: Adami et al. (2012) eq. 27, sum over the fluid around the wall particle.
       double sw = 0, spw = 0, srx = 0, srz = 0;
       const std::uint32_t *nb = nl.neighbours(i);

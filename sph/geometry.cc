@@ -135,6 +135,8 @@ ParticleSet build_particles(const SphConfig &c, const TaitEquationOfState &eos)
   for (double v : lattice_1d(0, H, dp)) { zs.push_back(v); dzs.push_back(H / std::lround(H / dp)); }
   if (c.tank_closed_top)
     for (int k = 0; k < nl; ++k) { zs.push_back(H + (k + 0.5) * dp); dzs.push_back(dp); }
+  // (With ghost walls the tank has no dummy layers: Simulation mirrors the fluid instead.)
+  if (c.wall_model == WallModel::dummy)
   for (std::size_t jz = 0; jz < zs.size(); ++jz)
     for (std::size_t jx = 0; jx < xs.size(); ++jx)
       {

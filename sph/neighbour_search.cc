@@ -106,7 +106,7 @@ void NeighbourList::build(const ParticleSet &ps, const CellGrid &grid, double ra
         for (std::size_t i = 0; i < n; ++i)
           {
             const bool wall = pk[i] != ParticleKind::fluid;
-            if (around == Around::wall_mirror && !wall)
+            if (around == Around::wall_mirror && (!wall || ps.ghost_of[i] >= 0))
               {
                 count_[i] = 0;
                 continue;

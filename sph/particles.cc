@@ -13,6 +13,8 @@ void ParticleSet::resize(std::size_t n)
   fluid.resize(n, 1.0);
   id.resize(n, 0);
   body.resize(n, -1);
+  ghost_of.resize(n, -1);
+  ghost_mirror.resize(n, 0);
 }
 
 std::size_t ParticleSet::add(ParticleKind k, double px, double pz, double pu, double pw, double prho,
@@ -69,6 +71,9 @@ void ParticleSet::reorder(const std::vector<std::uint32_t> &perm)
   permute(id, perm, ti);
   std::vector<std::int32_t> tb;
   permute(body, perm, tb);
+  permute(ghost_of, perm, tb);
+  std::vector<std::uint8_t> tm;
+  permute(ghost_mirror, perm, tm);
 }
 
 } // namespace hyflume::sph

@@ -10,6 +10,10 @@ namespace hyflume::sph {
 
 enum class ParticleKind : std::uint8_t { fluid = 0, wall = 1 };
 
+/// The tank walls a ghost particle is mirrored across (tank frame): one bit per wall; a corner
+/// ghost has one x and one z bit (point reflection through the corner, seed §4.2.3).
+enum GhostMirror : std::uint8_t { mirror_left = 1, mirror_right = 2, mirror_bottom = 4, mirror_top = 8 };
+
 struct ParticleSet
 {
   // Persistent state: permuted by reorder().
@@ -25,6 +29,8 @@ struct ParticleSet
   std::vector<double> xs, zs;     // wall particles: closest point on the solid surface
   std::vector<double> x_rest, z_rest, xs_rest, zs_rest; // wall particles: position and surface
                                   // point in the rest configuration of their body
+  std::vector<std::int32_t> ghost_of;   // ghost particles: id of the fluid particle they mirror; -1 else
+  std::vector<std::uint8_t> ghost_mirror; // ghost particles: mirror planes (GhostMirror bits)
 
   // Derived fields, recomputed before use (not permuted).
   std::vector<double> x0, z0;     // position at the last neighbour-list build (skin check)

@@ -74,11 +74,27 @@ Simulation::Simulation(const SphConfig &config)
 void Simulation::rebuild_neighbours()
 {
   const auto t0 = Clock::now();
+  if (config_.wall_model == WallModel::ghost) regenerate_ghosts();
   const std::size_t outside = grid_.sort(ps_.x, ps_.z, perm_);
   if (outside > 0) check_health(); // reports the escaped particle
 
   ps_.reorder(perm_);
   grid_.index_sorted(ps_.x, ps_.z);
+  if (config_.wall_model == WallModel::ghost)
+    {
+      // Sources by id: fluid ids are the original indices, below every ghost id.
+      std::vector<std::uint32_t> index_of(ps_.size(), 0);
+      for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.kind[i] == ParticleKind::fluid) index_of[ps_.id[i]] = static_cast<std::uint32_t>(i);
+      ghosts_.clear();
+      ghost_source_.assign(ps_.size(), 0);
+      for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.ghost_of[i] >= 0)
+          {
+            ghosts_.push_back(static_cast<std::uint32_t>(i));
+            ghost_source_[i] = index_of[static_cast<std::size_t>(ps_.ghost_of[i])];
+          }
+    }
 
   nl_.build(ps_, grid_, list_radius_);
   mirror_nl_.build(ps_, grid_, list_radius_, NeighbourList::Around::wall_mirror);
@@ -124,10 +140,7 @@ double Simulation::stable_time_step()
 void Simulation::evaluate_full_rates()
 {
   scheme_.equation_of_state(ps_);
-  {
-    ScopedTimer t(stats_.seconds_walls);
-    scheme_.wall_boundary(ps_, nl_, mirror_nl_);
-  }
+  apply_wall_boundary();
   ScopedTimer t(stats_.seconds_forces);
   if (config_.delta > 0 || config_.shifting)
     stats_.pair_interactions += scheme_.density_gradient(ps_, nl_);
@@ -184,10 +197,7 @@ void Simulation::step_symplectic(double dt)
   drift(true);
   move_walls(time_ + hdt);
   scheme_.equation_of_state(ps);
-  {
-    ScopedTimer t(stats_.seconds_walls);
-    scheme_.wall_boundary(ps, nl_, mirror_nl_);
-  }
+  apply_wall_boundary();
   {
     ScopedTimer t(stats_.seconds_forces);
     stats_.pair_interactions += scheme_.density_gradient_and_momentum(ps, nl_);
@@ -201,10 +211,7 @@ void Simulation::step_symplectic(double dt)
     }
   drift(false);
   move_walls(time_ + dt);
-  {
-    ScopedTimer t(stats_.seconds_walls);
-    scheme_.wall_boundary(ps, nl_, mirror_nl_); // wall velocities mirror u^{n+1}
-  }
+  apply_wall_boundary(); // wall velocities mirror u^{n+1}
   {
     ScopedTimer t(stats_.seconds_continuity);
     stats_.pair_interactions += scheme_.continuity(ps, nl_);
@@ -301,7 +308,7 @@ void Simulation::move_walls(double t)
 #pragma omp parallel for schedule(static) reduction(max : vmax2)
   for (std::size_t i = 0; i < n; ++i)
     {
-      if (ps_.kind[i] != ParticleKind::wall) continue;
+      if (ps_.kind[i] != ParticleKind::wall || ps_.ghost_of[i] >= 0) continue;
       const Body &b = bodies_[static_cast<std::size_t>(ps_.body[i])];
       if (!b.motion) continue;
       const RigidState &s = b.state;
@@ -312,6 +319,133 @@ void Simulation::move_walls(double t)
       vmax2 = std::max(vmax2, ps_.wall_u[i] * ps_.wall_u[i] + ps_.wall_w[i] * ps_.wall_w[i]);
     }
   max_wall_speed_ = std::sqrt(vmax2);
+}
+
+void Simulation::apply_wall_boundary()
+{
+  ScopedTimer t(stats_.seconds_walls);
+  scheme_.wall_boundary(ps_, nl_, mirror_nl_);
+  if (config_.wall_model == WallModel::ghost) update_ghosts();
+}
+
+void Simulation::regenerate_ghosts()
+{
+  // Ghost (mirror) particles, seed §4.2 (eqs. 4.1-4.2): every fluid particle closer to a tank wall
+  // than R (1 + skin/2) gets a mirror image across that wall, and one through the corner when it
+  // is that close to two walls (§4.2.3). Until the next build no particle moves more than skin R/2,
+  // so every fluid particle keeps all the ghosts within its support R.
+  const double reach = scheme_.support_radius() * (1.0 + 0.5 * config_.skin);
+  const double L = config_.tank_length, H = config_.tank_height;
+  const bool top = config_.tank_closed_top;
+  // Drop the old ghosts (they are the last particles after compaction: keep order otherwise).
+  std::vector<std::uint32_t> keep;
+  keep.reserve(ps_.size());
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    if (ps_.ghost_of[i] < 0) keep.push_back(static_cast<std::uint32_t>(i));
+  if (keep.size() != ps_.size())
+    {
+      ps_.reorder(keep);
+      ps_.resize(keep.size());
+    }
+  const std::size_t n = ps_.size();
+  const Body &tank = bodies_[0];
+  std::vector<std::uint32_t> sources;
+  std::vector<std::uint8_t> mirrors;
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      if (ps_.kind[i] != ParticleKind::fluid) continue;
+      double px = ps_.x[i], pz = ps_.z[i];
+      if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, px, pz);
+      std::uint8_t mx = px < reach ? mirror_left : (L - px < reach ? mirror_right : 0);
+      std::uint8_t mz = pz < reach ? mirror_bottom : (top && H - pz < reach ? mirror_top : 0);
+      for (std::uint8_t m : {mx, mz, static_cast<std::uint8_t>(mx && mz ? mx | mz : 0)})
+        if (m)
+          {
+            sources.push_back(static_cast<std::uint32_t>(i));
+            mirrors.push_back(m);
+          }
+    }
+  ghost_source_.assign(n + sources.size(), 0);
+  ghosts_.clear();
+  for (std::size_t k = 0; k < sources.size(); ++k)
+    {
+      const std::uint32_t i = sources[k];
+      const std::size_t g = ps_.add(ParticleKind::wall, ps_.x[i], ps_.z[i], 0, 0, ps_.rho[i], ps_.mass[i]);
+      ps_.body[g] = 0;
+      ps_.ghost_of[g] = static_cast<std::int32_t>(ps_.id[i]);
+      ps_.ghost_mirror[g] = mirrors[k];
+      ghost_source_[g] = i;
+      ghosts_.push_back(static_cast<std::uint32_t>(g));
+    }
+  ps_.count_kinds();
+  update_ghosts(); // positions for the sort
+}
+
+void Simulation::update_ghosts()
+{
+  // A ghost mirrors its source across the wall(s) in the tank frame. Velocity relative to the tank:
+  // the normal part reversed (free slip) for the divergence and the artificial viscosity, the whole
+  // of it reversed (no slip) in the laminar viscous term. Pressure: the source's, carried
+  // hydrostatically across the wall with the effective gravity of the tank frame,
+  // p_g = p_f + rho_f (g - a_w) . (r_g - r_f) (eq. 4.2), and the density from the equation of state.
+  const Body &tank = bodies_[0];
+  const double L = config_.tank_length, H = config_.tank_height, g = config_.gravity;
+  const double xc = tank.x0 + tank.state.dx, zc = tank.z0 + tank.state.dz;
+  const double c = std::cos(tank.state.theta), s = std::sin(tank.state.theta);
+  const bool moving = static_cast<bool>(tank.motion), no_slip = config_.wall_condition == WallVelocityCondition::no_slip;
+  const auto &eos = scheme_.eos();
+  const std::size_t ng = ghosts_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < ng; ++k)
+    {
+      const std::uint32_t gi = ghosts_[k], i = ghost_source_[gi];
+      const std::uint8_t m = ps_.ghost_mirror[gi];
+      double px = ps_.x[i], pz = ps_.z[i];
+      if (moving) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, px, pz);
+      if (m & mirror_left) px = -px;
+      if (m & mirror_right) px = 2 * L - px;
+      if (m & mirror_bottom) pz = -pz;
+      if (m & mirror_top) pz = 2 * H - pz;
+      double xg = px, zg = pz, vxi = 0, vzi = 0, axi = 0, azi = 0, vxg = 0, vzg = 0, axg = 0, azg = 0;
+      if (moving)
+        {
+          tank.state.place(px, pz, tank.x0, tank.z0, xg, zg);
+          tank.state.kinematics(ps_.x[i], ps_.z[i], xc, zc, vxi, vzi, axi, azi);
+          tank.state.kinematics(xg, zg, xc, zc, vxg, vzg, axg, azg);
+        }
+      // relative velocity in tank axes
+      const double ur = ps_.u[i] - vxi, wr = ps_.w[i] - vzi;
+      double ut = c * ur + s * wr, wt = -s * ur + c * wr;
+      const double ut_v = -ut, wt_v = -wt;
+      if (m & (mirror_left | mirror_right)) ut = -ut;
+      if (m & (mirror_bottom | mirror_top)) wt = -wt;
+      ps_.x[gi] = xg;
+      ps_.z[gi] = zg;
+      ps_.xs[gi] = xg;
+      ps_.zs[gi] = zg;
+      ps_.u[gi] = c * ut - s * wt + vxg;
+      ps_.w[gi] = s * ut + c * wt + vzg;
+      if (no_slip)
+        {
+          ps_.uv[gi] = c * ut_v - s * wt_v + vxg;
+          ps_.wv[gi] = s * ut_v + c * wt_v + vzg;
+        }
+      else
+        {
+          ps_.uv[gi] = ps_.u[gi];
+          ps_.wv[gi] = ps_.w[gi];
+        }
+      ps_.wall_u[gi] = vxg;
+      ps_.wall_w[gi] = vzg;
+      const double ax = 0.5 * (axi + axg), az = 0.5 * (azi + azg);
+      const double p = ps_.p[i] + ps_.rho[i] * (-ax * (xg - ps_.x[i]) + (-g - az) * (zg - ps_.z[i]));
+      const double rho = eos.density(p);
+      ps_.p[gi] = p;
+      ps_.rho[gi] = rho;
+      ps_.vol[gi] = ps_.mass[gi] / rho;
+      // Walls push and never pull (as for dummy particles).
+      ps_.prho2[gi] = ps_.prho2_push[gi] = std::max(p, 0.0) / (rho * rho);
+    }
 }
 
 void Simulation::frame_point(ProbeFrame f, double px, double pz, double &x, double &z) const

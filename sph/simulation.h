@@ -95,6 +95,14 @@ private:
   bool walls_move() const;
   /// Places every wall particle of a moving body at time t, with its velocity and acceleration.
   void move_walls(double t);
+  /// The wall boundary conditions of the current state: dummy-particle extrapolation, then the
+  /// ghost particles' state from their fluid sources.
+  void apply_wall_boundary();
+  /// Ghost walls: drops the ghosts and mirrors every fluid particle near a tank wall afresh (at
+  /// each neighbour-list build, before sorting).
+  void regenerate_ghosts();
+  /// Ghost walls: position, velocity, pressure and density of every ghost from its source.
+  void update_ghosts();
   void frame_point(ProbeFrame f, double px, double pz, double &x, double &z) const;
   void frame_acceleration(ProbeFrame f, double x, double z, double &ax, double &az) const;
 
@@ -105,6 +113,8 @@ private:
     RigidState state;
   };
   std::vector<Body> bodies_;
+  std::vector<std::uint32_t> ghost_source_; // ghost particle index -> index of its fluid source
+  std::vector<std::uint32_t> ghosts_;       // indices of the ghost particles
   double max_wall_speed_ = 0, damping_loss_ = 0;
 
   SphConfig config_;

@@ -15,9 +15,10 @@
 using namespace hyflume::sph;
 
 namespace {
-SphConfig hydrostatic_tank()
+SphConfig hydrostatic_tank(WallModel model = WallModel::dummy)
 {
   SphConfig c;
+  c.wall_model = model;
   c.dp = 1.0 / 40;
   c.tank_length = 2.0;
   c.tank_height = 1.2;
@@ -30,9 +31,9 @@ SphConfig hydrostatic_tank()
 }
 } // namespace
 
-TEST(Hydrostatic, TankAtRestStaysAtRest)
+void check_tank_at_rest(WallModel model)
 {
-  const SphConfig c = hydrostatic_tank();
+  const SphConfig c = hydrostatic_tank(model);
   Simulation sim(c);
   const double d = 1.0, g = c.gravity, rho0 = c.rho0;
   auto energy = [&] {
@@ -78,9 +79,20 @@ TEST(Hydrostatic, TankAtRestStaysAtRest)
   EXPECT_LT(worst_window, 0.01) << "bottom pressure (0.1 s averages) vs rho0 g d";
   EXPECT_EQ(sim.integrals().mass, mass0); // particle masses are constant: exact
   EXPECT_EQ(sim.statistics().wall_reflections, 0u) << "the wall pressure alone must hold the water";
-  RecordProperty("max_speed_over_sqrt_gd", std::to_string(max_speed_after_1s / std::sqrt(g * d)));
-  RecordProperty("bottom_pressure_worst_window_error", std::to_string(worst_window));
-  std::printf("hydrostatic: max|u|/sqrt(gd) after 1 s = %.3e, worst |p_bottom/(rho g d) - 1| = %.3e "
+  ::testing::Test::RecordProperty("max_speed_over_sqrt_gd", std::to_string(max_speed_after_1s / std::sqrt(g * d)));
+  ::testing::Test::RecordProperty("bottom_pressure_worst_window_error", std::to_string(worst_window));
+  std::printf("hydrostatic (%s walls): max|u|/sqrt(gd) after 1 s = %.3e, worst |p_bottom/(rho g d) - 1| = %.3e "
               "(0.1 s averages), %.3e (instantaneous), E(5 s)/E(0) - 1 = %.3e\n",
-              max_speed_after_1s / std::sqrt(g * d), worst_window, worst_bottom, energy() / e0 - 1);
+              model == WallModel::ghost ? "ghost" : "dummy", max_speed_after_1s / std::sqrt(g * d), worst_window,
+              worst_bottom, energy() / e0 - 1);
+}
+
+TEST(Hydrostatic, TankAtRestStaysAtRest)
+{
+  check_tank_at_rest(WallModel::dummy);
+}
+
+TEST(Hydrostatic, TankWithGhostWallsStaysAtRest)
+{
+  check_tank_at_rest(WallModel::ghost);
 }
