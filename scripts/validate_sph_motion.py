@@ -30,6 +30,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from refdata import probes, refdata, run_info  # noqa: E402
+from spectrum import amplitude_spectrum  # noqa: E402
 
 import numpy as np  # noqa: E402
 import matplotlib  # noqa: E402
@@ -229,14 +230,7 @@ def sloshing(build, threads):
         out = run(build, name, threads)
         p = probes(out)
         omega = float(params(out)["Tank motion"]["Angular frequency"])
-        t, e = p["t"], p["left"] - d
-        m = t >= 2.0
-        dt = float(np.median(np.diff(t)))
-        tt = np.arange(t[m][0], t[m][-1], dt)
-        ee = np.interp(tt, t, e)
-        ee = (ee - ee.mean()) * np.hanning(len(ee))
-        amp = 2 * np.abs(np.fft.rfft(ee)) / np.sum(np.hanning(len(ee)))
-        w = 2 * np.pi * np.fft.rfftfreq(len(ee), dt)
+        w, amp = amplitude_spectrum(p["t"], p["left"] - d, 2.0, None)
         peak = float(w[np.argmax(amp)])
         spectra[name] = {"omega_h": omega, "omega_h_over_omega1": omega / OMEGA1, "spectral_peak": peak,
                          "peak_over_omega1": peak / OMEGA1}
