@@ -73,7 +73,11 @@ void extrapolate_walls(ParticleSet &ps, const NeighbourList &nl, const Neighbour
       const double body = -ps.wall_ax[i] * srx + (-gravity - ps.wall_az[i]) * srz;
       const double pw = (spw + body) / sw;
       ps.p[i] = pw;
-      ps.rho[i] = eos.density(pw);
+      // The density the fluid sees in the delta-SPH diffusion is that of the pushing pressure:
+      // below a lid or a jet leaving a wall the extrapolated pressure is negative, and a wall
+      // density below rho0 would keep draining the adjacent fluid's density until it explodes in
+      // tension (SPHERIC 10: a particle in the lid corner at rho = 274 kg/m^3, 23 m/s).
+      ps.rho[i] = eos.density(std::max(pw, 0.0));
       ps.vol[i] = ps.mass[i] / ps.rho[i];
       // Walls only push: a wall neighbour exerts its positive pressure.
       ps.prho2[i] = ps.prho2_push[i] = std::max(pw, 0.0) / (ps.rho[i] * ps.rho[i]);
