@@ -55,6 +55,13 @@ RUNS = {
     "sloshing_at_50_a01": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=3.7560",
                                                "Tank motion/Amplitude=0.01"]),
     "sloshing_above_50": ("sloshing_linear", ["Time/End time=20", "Tank motion/Angular frequency=5.6340"]),
+    "sloshing_lin_100_a02": ("sloshing_linear", ["SPH/Particle spacing=0.01", "Tank motion/Amplitude=0.02"]),
+    # the FNPT tank on the same scenes (cross-validation; docs/fnpt.md)
+    "fnpt_sloshing_linear": ("fnpt_sloshing_linear", []),
+    "fnpt_sloshing_linear_a02": ("fnpt_sloshing_linear", ["Geometry/Tank motion/Amplitude=0.02"]),
+    "fnpt_sloshing_resonant": ("fnpt_sloshing_resonant", []),
+    "fnpt_flume_at_sph_gauges": ("fnpt_flume_regular", ["Time/End time=30",
+                                                        "Probes/Gauges=G2L: 10.52; G2.5L: 13.15; G3L: 15.78"]),
     "solitary_01": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.05"]),
     "solitary_02": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1"]),
     "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
@@ -220,6 +227,30 @@ def sloshing(build, threads):
         res[name] = {"l2": l2, "cost": cost(out)}
         ax[0].plot(p["t"], p["left"] - d, lw=1, label=f"SPH depth/dp = {n}")
     ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic")
+    # The same tank in the FNPT solver (fully nonlinear potential flow): at a = 0.05 m the response
+    # (0.15 m, k A = 0.2) is nonlinear, so the linear solution is not the whole answer there.
+    sph100 = probes(run(build, "sloshing_lin_100", threads))
+    for fname, sname, amp in (("fnpt_sloshing_linear", "sloshing_lin_100", 0.05),
+                              ("fnpt_sloshing_linear_a02", "sloshing_lin_100_a02", 0.02)):
+        fo, so = probes(run(build, fname, threads)), probes(run(build, sname, threads))
+        omega = 2.629205
+        ref_a = sloshing_reference(build, omega, 0.05, 10, a=amp)
+        m = so["t"] <= 10
+        es = so["left"][m] - d
+        ef = np.interp(so["t"][m], fo["t"], fo["left"])
+        er = np.interp(so["t"][m], ref_a["t"], ref_a["eta"])
+        l2_f = float(np.sqrt(np.sum((es - ef) ** 2) / np.sum(ef ** 2)))
+        l2_lin = float(np.sqrt(np.sum((es - er) ** 2) / np.sum(er ** 2)))
+        l2_fl = float(np.sqrt(np.sum((ef - er) ** 2) / np.sum(er ** 2)))
+        res[f"a_{amp}"] = {"sph_vs_fnpt": l2_f, "sph_vs_linear": l2_lin, "fnpt_vs_linear": l2_fl}
+        if amp != 0.05:
+            rows.append((f"left-wall elevation, 0-10 s, depth/dp = 100, a = {amp} m",
+                         f"normalised L2 error {100 * l2_lin:.1f} %", "linear analytic", "within 10 %",
+                         "yes" if l2_lin < 0.10 else "**no**"))
+        rows.append((f"SPH (depth/dp = 100) vs FNPT, a = {amp} m, 0-10 s", f"normalised L2 difference {100 * l2_f:.1f} %",
+                     f"FNPT vs linear: {100 * l2_fl:.1f} %", "cross-validation", "-"))
+        if amp == 0.05:
+            ax[0].plot(fo["t"], fo["left"], "r:", lw=1, label="FNPT (nonlinear potential flow)")
     ax[0].set_xlim(0, 20)
     ax[0].set_xlabel("t [s]")
     ax[0].set_ylabel("eta at x = 0.05 m [m]")
@@ -270,6 +301,13 @@ def resonant_and_random(build, threads):
     ref = sloshing_reference(build, float(pr["Angular frequency"]), 0.02, 10, a=float(pr["Amplitude"]), L=L, d=d)
     ax[0].plot(p["t"], p["left"] - d, lw=1, label="SPH")
     ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic (resonance: linear growth)")
+    fo = probes(run(build, "fnpt_sloshing_resonant", threads))
+    ax[0].plot(fo["t"], fo["left"], "r:", lw=1, label="FNPT")
+    m = p["t"] <= 10
+    ef = np.interp(p["t"][m], fo["t"], fo["left"])
+    l2 = float(np.sqrt(np.sum((p["left"][m] - d - ef) ** 2) / np.sum(ef ** 2)))
+    rows.append(("resonant: SPH vs FNPT left-wall elevation, 0-10 s", f"normalised L2 difference {100 * l2:.1f} %",
+                 f"FNPT largest crest {float(np.max(fo['left'])):.4f} m", "cross-validation", "-"))
     ax[0].set_ylabel("eta at x = 0.02 m [m]")
     ax[0].set_xlabel("t [s]")
     ax[0].legend(fontsize=8)
@@ -434,9 +472,22 @@ def flume(build, threads):
                  "below 10 %", "yes" if Kr < 0.10 else "**no**"))
     res.update({"phase_speed": c, "phase_speed_linear": c_lin, "Kr": Kr, "incident_H": 2 * abs(aI),
                 "wavelength": Lw})
+    # The FNPT tank with its gauges at the same distances from the paddle (its paddle is imposed at
+    # the mean position, x = 0).
+    fo = probes(run(build, "fnpt_flume_at_sph_gauges", threads))
+    for g in ("G2L", "G2.5L", "G3L"):
+        tf, ef = fo["t"], fo[g]
+        mf = (tf >= t0) & (tf <= t1)
+        upf = zero_up_crossings(tf[mf], ef[mf] - ef[mf].mean())
+        Hf = float(np.mean([ef[(tf >= a) & (tf < b)].max() - ef[(tf >= a) & (tf < b)].min()
+                            for a, b in zip(upf[:-1], upf[1:])]))
+        rows.append((f"FNPT wave height at the distance of {g}", f"{Hf:.4f} m; SPH/FNPT = {res[g]['H'] / Hf:.3f}",
+                     f"{H_lin:.4f} m linear", "cross-validation", "-"))
+        res[g]["H_fnpt"] = Hf
     fig, ax = plt.subplots(figsize=(10, 4))
     for g in ("G2L", "G3L"):
         ax.plot(p["t"], p[g] - d, lw=0.8, label=f"SPH {g}")
+        ax.plot(fo["t"], fo[g], ":", lw=1, label=f"FNPT, same distance from the paddle as {g}")
     ax.axhline(H_lin / 2, color="k", ls=":", lw=0.8, label="linear H/2")
     ax.axhline(-H_lin / 2, color="k", ls=":", lw=0.8)
     ax.axvspan(t0, t1, color="0.9")
@@ -510,6 +561,25 @@ def solitary(build, threads):
                  "Figure: `runup.png`.", res)
 
 
+def costs_table():
+    """Markdown table of the cost of every finished validation run (for docs/performance.md)."""
+    lines = ["| run | case | fluid + wall particles | steps | wall s | threads | particle-steps/s | "
+             "wall motion + damping | probes |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, (case, sets) in RUNS.items():
+        out = os.path.join(WORK, name)
+        if not os.path.exists(os.path.join(out, "run.json")):
+            continue
+        i = run_info(out)
+        if "steps" not in i:
+            continue  # still running
+        ts = i.get("time_shares", {})
+        share = lambda k: f"{100 * ts[k]:.1f} %" if k in ts else "-"  # noqa: E731
+        lines.append(f"| {name} | {case} {' '.join(sets)} | {i['particles']['fluid']} + {i['particles']['wall']} | "
+                     f"{i['steps']} | {i['wall_seconds']:.0f} | {i['threads']} | {i['particle_steps_per_second'] / 1e6:.2f} M | "
+                     f"{share('wall_motion_and_damping')} | {share('probes')} |" + ("" if i["status"] == "ok" else f" ({i['status']})"))
+    return "\n".join(lines)
+
+
 CASES = {"standing_wave": standing, "sloshing_linear": sloshing, "sloshing_resonant": resonant_and_random,
          "sloshing_spheric10": spheric10, "wave_flume_regular": flume, "solitary_wall": solitary}
 
@@ -520,7 +590,11 @@ def main():
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--only", default=",".join(CASES))
     ap.add_argument("--analyse-only", action="store_true", help="only analyse finished runs")
+    ap.add_argument("--costs", action="store_true", help="print the cost table of the finished runs")
     a = ap.parse_args()
+    if a.costs:
+        print(costs_table())
+        return
     global ANALYSE_ONLY
     ANALYSE_ONLY = a.analyse_only
     os.makedirs(WORK, exist_ok=True)
