@@ -59,6 +59,10 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "Layer spacing: uniform, or surface_clustered (sigma_j = sin(pi j / 2 Nz)).");
   declare(prm, "Extra quadrature points", "1", Patterns::Integer(0, 4), "-",
           "Gauss points per direction beyond p + 1 (over-integration of the curved cells).");
+  declare(prm, "Refactorisation interval", "1", Patterns::Integer(1, 1000), "-",
+          "Factorise the Laplace matrix (UMFPACK) every N RK stages; in between, CG preconditioned by the last "
+          "factorisation solves with the current matrix to 1e-12 (falls back to a fresh factorisation if CG "
+          "stalls). 1: factorise every stage.");
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   declare(prm, "Time step", "0", Patterns::Double(0), "s",
@@ -243,6 +247,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   c.layers = prm.get("Vertical layers") == "surface_clustered" ? LayerDistribution::surface_clustered
                                                                  : LayerDistribution::uniform;
   c.quadrature_extra = prm.get_integer("Extra quadrature points");
+  c.refactorization_interval = prm.get_integer("Refactorisation interval");
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   c.time_step = prm.get_double("Time step");

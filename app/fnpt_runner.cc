@@ -268,6 +268,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                     {"rest_of_rates", tm.total_rhs - tm.assembly - tm.factorization - tm.solve},
                     {"outside_rates", wall - tm.total_rhs},
                     {"factorizations", tm.factorizations},
+                    {"cg_solves", tm.cg_solves},
+                    {"cg_iterations", tm.cg_iterations},
                     {"solves", tm.solves}};
   run["conservation"] = {{"volume_initial", volume0},
                          {"still_water_volume", still_volume},

@@ -2,7 +2,8 @@
 //   hyflume run CASE.prm [--set "Section/entry=value"]... [--out DIR] [--threads N]
 //   hyflume check CASE.prm [--set ...]
 //   hyflume list
-// Exit codes: 0 done, 2 bad input (refused before any computation), 3 numerical failure.
+// Exit codes: 0 done, 2 bad input (refused before any computation), 3 numerical failure or
+// (FNPT) wave breaking detected.
 #include "app/case_file.h"
 #include "app/run_output.h"
 #include "app/sph_runner.h"
@@ -172,7 +173,9 @@ int main(int argc, char **argv)
       opt.threads = threads;
       opt.terminal = isatty(STDOUT_FILENO);
       const int code = run_case(cf, opt);
-      if (code == 3) std::cerr << "hyflume: the run stopped on a numerical failure (see run.json)\n";
+      // The runner has logged the reason (a numerical failure, or breaking detected by the FNPT
+      // tank); run.json holds it in "message".
+      if (code == 3) std::cerr << "hyflume: the run stopped early (see the message in run.json)\n";
       return code;
     }
   catch (const InputError &e)

@@ -38,11 +38,20 @@ enum class PaddleSignal
 
 enum class SpectrumShape { jonswap, bretschneider };
 
+/// Where the paddle's Neumann condition is imposed (design notes §1.3).
+enum class PaddleGeometry
+{
+  mean_position, // on x = 0; error O(stroke / wavelength)
+  moving         // on x = X(t): the columns x < L_m follow x' = x + X(t) (1 - x/L_m) (piston only)
+};
+
 /// Wavemaker at x = 0, imposed as Neumann data on the mean paddle position (design notes §1.3,
-/// `mean_position`: the error is O(stroke / wavelength)).
+/// `mean_position`: the error is O(stroke / wavelength)) or on the moving paddle (`moving`).
 struct WavemakerConfig
 {
   WavemakerType type = WavemakerType::none;
+  PaddleGeometry geometry = PaddleGeometry::mean_position;
+  double mapping_length = 0; // moving: L_m [m]; 0: 4 x the depth at the paddle
   PaddleSignal signal = PaddleSignal::regular;
   double hinge_above_bed = 0; // flap hinge height above the bed [m]
   // regular / solitary
@@ -135,6 +144,10 @@ struct FnptConfig
   unsigned int cells_x = 100, cells_z = 4;
   LayerDistribution layers = LayerDistribution::uniform;
   unsigned int quadrature_extra = 1; // Gauss points per direction = degree + 1 + extra (curved cells)
+  // Laplace solver: factorise Ac (UMFPACK) at every N-th assembly only; in between, CG on the
+  // current matrix preconditioned by the last factorisation (the geometry changes little over a
+  // few RK stages, so a few CG iterations reach 1e-12). 1: a fresh factorisation every stage.
+  unsigned int refactorization_interval = 1;
   // Nonlinear terms of the dynamic condition: true = Galerkin (L2 projection with 2p + 1 Gauss
   // points per surface element, like the kinematic condition); false = collocation at the
   // nodes (design notes §2.3), which lets a 2dx mode grow in steep progressive waves.

@@ -48,6 +48,7 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
   std::vector<double> dof_x(n, 0.0);
   dof_zref_.assign(n, 0.0);
   disp_z_dof_.assign(n, numbers::invalid_dof_index);
+  disp_x_dof_.assign(n, numbers::invalid_dof_index);
   cells_.resize(tria_.n_active_cells());
   cell_dofs_.resize(tria_.n_active_cells());
   const double dx = length_ / nx_;
@@ -74,6 +75,7 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
         {
           const auto ci = fe_disp_.system_to_component_index(k);
           if (ci.first == 1) disp_z_dof_[local[ci.second]] = local_disp[k];
+          if (ci.first == 0) disp_x_dof_[local[ci.second]] = local_disp[k];
         }
     }
 
@@ -101,6 +103,8 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
   columns.front() = 0.0;
   columns.back() = length_;
   surface_ = std::make_unique<SurfaceOperators>(columns, fe_.degree);
+  reference_x_ = columns;
+  depth_ = [c](double x) { return c.depth_at(x); };
   column_depth_.resize(columns.size());
   for (std::size_t k = 0; k < columns.size(); ++k) column_depth_[k] = c.depth_at(columns[k]);
 
@@ -119,9 +123,26 @@ void FlumeMesh::move(const std::vector<double> &eta)
       const double z = -h + dof_sigma_[d] * (eta[col] + h);
       dof_z_[d] = z;
       displacement_[disp_z_dof_[d]] = z - dof_zref_[d];
+      // x displacement of the column: 0 unless a moving paddle has shifted it (set_paddle).
+      displacement_[disp_x_dof_[d]] = surface_->x()[col] - reference_x_[col];
     }
-  // The x displacement stays 0 (mean-position wavemaker, fixed columns).
   mapping_->initialize(q1_, dof_disp_, displacement_, true);
+}
+
+void FlumeMesh::set_paddle(double X, double mapping_length)
+{
+  if (X == paddle_x_) return;
+  if (!(mapping_length > 0) || mapping_length > length_ || X >= 0.8 * mapping_length)
+    throw std::runtime_error("moving paddle: displacement " + std::to_string(X) + " m against a mapping length of " +
+                             std::to_string(mapping_length) + " m (need 0 < L_m <= L and X < 0.8 L_m)");
+  paddle_x_ = X;
+  // Linear decay of the paddle displacement over [0, L_m] (design notes §1.3); every column
+  // moves rigidly, so the cells stay straight-sided in x.
+  std::vector<double> x(reference_x_);
+  for (auto &xj : x) xj += X * std::max(0.0, 1.0 - xj / mapping_length);
+  x.back() = length_;
+  *surface_ = SurfaceOperators(std::move(x), fe_.degree);
+  for (std::size_t k = 0; k < column_depth_.size(); ++k) column_depth_[k] = depth_(surface_->x()[k]);
 }
 
 double FlumeMesh::min_jacobian(const std::vector<double> &eta, double &x_at) const
@@ -137,9 +158,13 @@ double FlumeMesh::min_jacobian(const std::vector<double> &eta, double &x_at) con
         surface_->basis(e, xi, N);
         double col = 0;
         for (unsigned int k = 0; k <= p; ++k) col += N[k] * (eta[e * p + k] + column_depth_[e * p + k]);
-        if (col / h0_ < best)
+        // A moving paddle also compresses the columns in x (set_paddle): det J carries the ratio
+        // of the current to the rest width of the element (1 - X/L_m inside the mapping length).
+        const double stretch = (surface_->x()[e * p + p] - surface_->x()[e * p]) /
+                               (reference_x_[e * p + p] - reference_x_[e * p]);
+        if (stretch * col / h0_ < best)
           {
-            best = col / h0_;
+            best = stretch * col / h0_;
             x_at = surface_->x()[e * p] + xi * (surface_->x()[e * p + p] - surface_->x()[e * p]);
           }
       }
@@ -149,10 +174,11 @@ double FlumeMesh::min_jacobian(const std::vector<double> &eta, double &x_at) con
 CellPoint FlumeMesh::locate(double x, double z, const std::vector<double> &eta) const
 {
   CellPoint cp;
-  if (x < 0 || x > length_)
+  const double x0 = surface_->x().front(); // the paddle face (0 unless it moves with the mesh)
+  if (x < x0 || x > length_)
     {
       cp.outside_x = true;
-      x = std::clamp(x, 0.0, length_);
+      x = std::clamp(x, x0, length_);
     }
   std::size_t e;
   double xi;

@@ -4,8 +4,9 @@
 // GridGenerator::subdivided_hyper_rectangle, colorized: boundary 0 = wavemaker x = 0,
 // 1 = far wall x = L, 2 = bed, 3 = free surface) is mapped in the vertical onto the water column
 //     z = -h(x) + sigma (eta(x, t) + h(x)),   sigma = (z_ref + h0)/h0 in [0, 1]
-// (the sigma transformation of Cai et al. 1998, Turnbull et al. 2003, OceanWave3D). x never
-// moves, so the surface is a fixed 1D mesh in x (semi-Eulerian form). The map is carried by an
+// (the sigma transformation of Cai et al. 1998, Turnbull et al. 2003, OceanWave3D). x does not
+// move (semi-Eulerian form), except near a moving piston (set_paddle), where whole columns shift
+// in x with the paddle and the 1D surface mesh is rebuilt on them. The map is carried by an
 // FE_Q(p) displacement field handed to MappingQCache (design notes §2.2: 5x faster FEValues than
 // MappingQEulerian and the same geometry); det J = (eta_h + h_h)/h0 column by column.
 //
@@ -25,6 +26,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/vector.h>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -77,12 +79,23 @@ public:
 
   /// Maps the mesh onto the water column under eta (nodal values at the surface nodes).
   void move(const std::vector<double> &eta);
+
+  /// Moving-paddle geometry (design notes §1.3, `moving`): the columns follow
+  ///     x_j(t) = x_j,ref + X (1 - x_j,ref / L_m)_+
+  /// so the wavemaker face sits at x = X and the columns beyond L_m stay put. Rebuilds the
+  /// surface operators (Mx, Cx on the new x_j) and the column depths h(x_j); the next move()
+  /// carries the x displacement into the mapping. Piston only (vertical columns).
+  void set_paddle(double X, double mapping_length);
+  double paddle_position() const { return paddle_x_; }
+  /// Reference (rest) x of the surface nodes.
+  const std::vector<double> &reference_x() const { return reference_x_; }
   /// Current physical z of each scalar dof (set by move()).
   const std::vector<double> &dof_z() const { return dof_z_; }
   double dof_x(dealii::types::global_dof_index dof) const { return surface_->x()[dof_column_[dof]]; }
 
   /// Smallest det J over the mesh for surface elevation eta (analytic for the sigma map:
-  /// (eta_h + h_h)(x)/h0, sampled at 2p + 1 points per column of cells), and where it is.
+  /// (eta_h + h_h)(x)/h0, sampled at 2p + 1 points per column of cells, times the x compression
+  /// of the columns by a moving paddle), and where it is.
   double min_jacobian(const std::vector<double> &eta, double &x_at) const;
 
   /// The O(1) sigma locator for the geometry under eta.
@@ -116,6 +129,10 @@ private:
   std::vector<unsigned int> dof_column_;
   std::vector<double> dof_sigma_, dof_zref_, dof_z_;
   std::vector<dealii::types::global_dof_index> disp_z_dof_; // per scalar dof: its z-displacement dof
+  std::vector<dealii::types::global_dof_index> disp_x_dof_; // per scalar dof: its x-displacement dof
+  std::vector<double> reference_x_;                         // rest x of the columns
+  std::function<double(double)> depth_;                     // still-water depth h(x)
+  double paddle_x_ = 0;
   std::vector<dealii::types::global_dof_index> surface_dofs_;
   std::vector<double> column_depth_;
   std::unique_ptr<SurfaceOperators> surface_;

@@ -5,7 +5,10 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
 
+#include <algorithm>
 #include <chrono>
 
 namespace hyflume::fnpt {
@@ -19,8 +22,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 }
 } // namespace
 
-LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points)
-  : mesh_(mesh), n_q_(quadrature_points)
+LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval)
+  : mesh_(mesh), n_q_(quadrature_points), refactorization_interval_(std::max(1u, refactorization_interval))
 {
   DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
   DoFTools::make_sparsity_pattern(mesh.dof_handler(), dsp);
@@ -68,10 +71,18 @@ void LaplaceSolver::assemble_and_factorize()
       if (is_surface_[r] || is_surface_[it->column()]) it->value() = (it->column() == r) ? 1.0 : 0.0;
   timings_.assembly += seconds_since(t0);
 
-  t0 = std::chrono::steady_clock::now();
+  if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
+  else factorization_current_ = false;
+}
+
+void LaplaceSolver::factorize() const
+{
+  const auto t0 = std::chrono::steady_clock::now();
   umfpack_.initialize(Ac_);
   timings_.factorization += seconds_since(t0);
   ++timings_.factorizations;
+  factorized_ = factorization_current_ = true;
+  assemblies_since_factorization_ = 0;
 }
 
 void LaplaceSolver::neumann_load(const std::function<double(double)> &wavemaker,
@@ -118,8 +129,46 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
   A_.vmult(rhs, lift);
   rhs.sadd(-1.0, 1.0, f); // rhs = f - A g
   for (auto d : surf) rhs[d] = 0;
-  umfpack_.solve(rhs);
-  phi = rhs;
+  if (factorization_current_)
+    {
+      umfpack_.solve(rhs);
+      phi = rhs;
+    }
+  else if (rhs.l2_norm() == 0)
+    phi.reinit(n_dofs()); // exact: no Neumann load and phi~ = 0
+  else
+    {
+      // Ac is symmetric positive definite (identity on the Dirichlet rows and columns), and so
+      // is the stale factorisation of an Ac a few stages old: preconditioned CG (Saad 2003 §9.2)
+      // with the exact inverse of a nearby matrix converges in a few iterations.
+      // Initial guess: the previous solution in `phi` (the last stage's phi, or phi_t), whose
+      // interior part changes little from one stage to the next.
+      Vector<double> x(n_dofs());
+      if (phi.size() == n_dofs())
+        {
+          x = phi;
+          x -= lift;
+          for (auto d : surf) x[d] = 0;
+        }
+      SolverControl control(100, 1e-12 * rhs.l2_norm(), false, false);
+      SolverCG<Vector<double>> cg(control);
+      try
+        {
+          cg.solve(Ac_, x, rhs, umfpack_);
+          phi = x;
+          ++timings_.cg_solves;
+          timings_.cg_iterations += control.last_step();
+        }
+      catch (const SolverControl::NoConvergence &)
+        {
+          // The geometry moved too far for the old factorisation: refactorise now.
+          timings_.solve += seconds_since(t0);
+          factorize();
+          t0 = std::chrono::steady_clock::now();
+          phi = rhs;
+          umfpack_.solve(phi);
+        }
+    }
   phi += lift;
   timings_.solve += seconds_since(t0);
   ++timings_.solves;

@@ -17,6 +17,7 @@
 #include "fnpt/flume_mesh.h"
 
 #include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 
@@ -29,15 +30,18 @@ struct SolverTimings
 {
   double assembly = 0, factorization = 0, solve = 0; // [s] accumulated
   std::size_t factorizations = 0, solves = 0;
+  std::size_t cg_solves = 0, cg_iterations = 0; // solves by CG with a stale factorisation
 };
 
 class LaplaceSolver
 {
 public:
   /// `quadrature_points`: Gauss points per direction (p + 2 over-integrates the curved cells).
-  LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points);
+  /// `refactorization_interval` N: factorise Ac at every N-th assembly only (1: every one).
+  LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval = 1);
 
-  /// Assembles A on the mesh's current mapping and factorises Ac.
+  /// Assembles A on the mesh's current mapping and factorises Ac (or, between
+  /// refactorisations, keeps the last factorisation as the preconditioner of CG).
   void assemble_and_factorize();
 
   /// Neumann load f_i = int N_i g ds on the wavemaker (x = 0) and the far wall (x = L), with
@@ -65,8 +69,14 @@ private:
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> A_, Ac_;
   std::vector<bool> is_surface_;
-  dealii::SparseDirectUMFPACK umfpack_;
+  // The factorisation is a cache of Ac: solve() may refresh it when CG stalls.
+  mutable dealii::SparseDirectUMFPACK umfpack_;
+  unsigned int refactorization_interval_ = 1;
+  mutable unsigned int assemblies_since_factorization_ = 0;
+  mutable bool factorization_current_ = false; // umfpack_ holds the factorisation of the current Ac
+  mutable bool factorized_ = false;
   mutable SolverTimings timings_;
+  void factorize() const;
 };
 
 } // namespace hyflume::fnpt

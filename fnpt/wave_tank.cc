@@ -24,7 +24,7 @@ std::string fmt(double v)
 NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::PaddleMotion> paddle)
   : cfg(c)
   , mesh(c)
-  , laplace(mesh, c.fe_degree + 1 + c.quadrature_extra)
+  , laplace(mesh, c.fe_degree + 1 + c.quadrature_extra, c.refactorization_interval)
   , wavemaker(c.wavemaker, std::move(paddle), c.depth_at(0.0))
   , damping(c.damping)
   , dt(c.time_step)
@@ -32,6 +32,13 @@ NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::
   if (cfg.wavemaker.type != WavemakerType::none && !wavemaker.active())
     throw std::invalid_argument("a wavemaker is configured but no paddle motion was given");
   if (!(dt > 0)) throw std::invalid_argument("the time step must be positive");
+  if (cfg.wavemaker.geometry == PaddleGeometry::moving)
+    {
+      if (cfg.wavemaker.type != WavemakerType::piston)
+        throw std::invalid_argument("the moving-paddle geometry is implemented for a piston only");
+      if (!(cfg.wavemaker.mapping_length > 0)) cfg.wavemaker.mapping_length = 4.0 * cfg.depth_at(0.0);
+      moving_paddle = true;
+    }
   const auto &x = mesh.surface().x();
   const std::size_t n = x.size();
   nu.resize(n);
@@ -61,6 +68,18 @@ void NumericalWaveTank::Impl::evaluate(double time, const std::vector<double> &e
                                        const std::vector<double> &phis_s)
 {
   const auto t0 = std::chrono::steady_clock::now();
+  // Moving paddle: put the columns where the paddle is at `time` (rebuilds Mx, Cx on them).
+  if (moving_paddle)
+    {
+      try
+        {
+          mesh.set_paddle(wavemaker.position(time), cfg.wavemaker.mapping_length);
+        }
+      catch (const std::runtime_error &e)
+        {
+          fail(e.what(), 0.0);
+        }
+    }
   const auto &surf = mesh.surface();
   const auto &x = surf.x();
   const auto &h = mesh.column_depth();
@@ -111,6 +130,20 @@ void NumericalWaveTank::Impl::evaluate(double time, const std::vector<double> &e
       u[j] = px - ex * w[j];
       rate_eta[j] = eta_t[j] - nu[j] * eta_s[j];
       rate_phis[j] = -g * eta_s[j] - nu[j] * phis_s[j] - tank_acceleration * x[j];
+    }
+  if (moving_paddle)
+    {
+      // ALE rates of the nodal values on columns moving with x_j' = U (1 - x_j,ref/L_m)_+
+      // (design notes §1.2): d eta_j/dt = eta_t + x_j' eta_x, d phi~_j/dt = phi~_t + x_j' phi~_x,
+      // with eta_t, phi~_t the rates at a fixed x (semi-Eulerian conditions above).
+      const double U = wavemaker.velocity(time), Lm = cfg.wavemaker.mapping_length;
+      const auto &xr = mesh.reference_x();
+      for (std::size_t j = 0; j < n && xr[j] < Lm; ++j)
+        {
+          const double xdot = U * (1.0 - xr[j] / Lm);
+          rate_eta[j] += xdot * eta_x[j];
+          rate_phis[j] += xdot * phis_x[j];
+        }
     }
   // Nonlinear part of the dynamic condition, N = -phi~_x^2/2 + w^2 (1 + eta_x^2)/2.
   if (cfg.galerkin_dynamic_condition)
@@ -176,7 +209,7 @@ PointSample NumericalWaveTank::Impl::sample(const std::vector<double> &eta_s, co
   s.above_surface = cp.above_surface;
   s.below_bed = cp.below_bed;
   s.outside = cp.outside_x;
-  const double xc = std::clamp(x, 0.0, mesh.length());
+  const double xc = std::clamp(x, mesh.surface().x().front(), mesh.length());
   double values[2];
   Tensor<1, 2> grads[2];
   mesh.evaluate(cp, eta_s, phi_s, phi_t_s, values, grads);
@@ -409,6 +442,8 @@ TankTimings NumericalWaveTank::timings() const
   t.factorization = s.factorization;
   t.solve = s.solve;
   t.factorizations = s.factorizations;
+  t.cg_solves = s.cg_solves;
+  t.cg_iterations = s.cg_iterations;
   t.solves = s.solves;
   t.total_rhs = impl_->seconds_rhs;
   return t;

@@ -56,6 +56,7 @@ struct TankTimings
 {
   double assembly = 0, factorization = 0, solve = 0, total_rhs = 0;
   std::size_t factorizations = 0, solves = 0;
+  std::size_t cg_solves = 0, cg_iterations = 0; // solves by CG on a stale factorisation
 };
 
 /// What the sampler returns at one point: the waves::FieldSample (eta, u, w, u_t, w_t, p) plus

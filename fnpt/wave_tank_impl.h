@@ -30,6 +30,7 @@ struct NumericalWaveTank::Impl
   DampingZone damping;
   std::vector<double> nu; // damping coefficient at the surface nodes
 
+  bool moving_paddle = false; // Wavemaker geometry `moving` (piston): columns follow the paddle
   double t = 0, dt = 0;
   std::size_t steps = 0;
   std::vector<double> eta, phis; // the state at t

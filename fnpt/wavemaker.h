@@ -1,4 +1,6 @@
-// Wavemaker at x = 0 as Neumann data on its mean position (design notes §1.3, `mean_position`).
+// Wavemaker as Neumann data, on its mean position x = 0 (design notes §1.3, `mean_position`) or,
+// for a piston with Geometry `moving`, on the face x = X(t) of the mesh mapped with the paddle
+// (FlumeMesh::set_paddle; the normal stays (-1, 0), so the data below are the same).
 //
 // The paddle signal X(t) (displacement at the still-water level) comes from waves/ (transfer
 // functions, second-order correction, spectra, Goring solitary paddle), so the SPH and FNPT
@@ -6,8 +8,10 @@
 //   piston:  d phi/dn = -U(t),                        U = X'(t)
 //   flap:    d phi/dn = -U(t) (z - z_h)/(0 - z_h)  for z > z_h (hinge), 0 below (pedestal)
 // and for the acceleration potential d phi_t/dn = the same with U' in place of U (the mean
-// position does not move, so no convective term). The error of imposing the data at x = 0
-// instead of x = X(t) is O(S/lambda): fine for linear and second-order generation checks.
+// position does not move, so no convective term; on the moving face the term -U phi_zz of
+// design notes §1.9 is omitted, which affects only the pressure near the paddle). The error of
+// imposing the data at x = 0 instead of x = X(t) is O(S/lambda) at first order; at second order
+// the mean position misses the -X phi_xx term (docs/validation/fnpt_second_order).
 #pragma once
 
 #include "fnpt/config.h"

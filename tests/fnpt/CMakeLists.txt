@@ -9,3 +9,12 @@ add_executable(fnpt_tests
   test_wavemaker.cc)
 target_link_libraries(fnpt_tests PRIVATE hyflume_fnpt GTest::gtest_main)
 gtest_discover_tests(fnpt_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "fnpt")
+
+# The breaking stop of cases/fnpt_breaking.prm at coarse resolution (a third of the cells, twice the
+# step): exit code 3 with the location on the slope and the time in run.json and the log.
+add_test(NAME fnpt.breaking_stops_on_the_slope
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/expect_breaking.sh $<TARGET_FILE:hyflume>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../../cases/fnpt_breaking.prm
+                 --set "FNPT/Mesh/Cells along x=100" --set "FNPT/Time stepping/Time step=0.01"
+                 --set "FNPT/Time stepping/Filter interval=10")
+set_tests_properties(fnpt.breaking_stops_on_the_slope PROPERTIES LABELS "fnpt" TIMEOUT 60)

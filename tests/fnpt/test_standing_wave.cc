@@ -76,3 +76,43 @@ TEST(FnptStandingWave, LinearPeriodMatchesLinearTheory)
   EXPECT_LT(r.volume_drift, 1e-12);
   EXPECT_LT(std::abs(r.energy_drift), 1e-4);
 }
+
+// The Laplace solver with a stale factorisation (FnptConfig::refactorization_interval): CG on
+// the current matrix, preconditioned by the factorisation of an older one, must give the same
+// evolution as a fresh factorisation at every stage, here for a steep standing wave (kA = 0.16)
+// whose geometry changes by 5 % of the depth over a period; and it must need far fewer
+// factorisations.
+TEST(FnptStandingWave, StaleFactorisationGivesTheSameWave)
+{
+  auto make = [](unsigned interval) {
+    FnptConfig c;
+    c.length = 1.0;
+    c.depth = 1.0;
+    c.cells_x = 16;
+    c.cells_z = 8;
+    c.time_step = 1.13391748 / 40;
+    c.refactorization_interval = interval;
+    c.initial_elevation = [](double x) { return 0.05 * std::cos(M_PI * x); };
+    return c;
+  };
+  NumericalWaveTank fresh(make(1)), stale(make(8));
+  for (int s = 0; s < 60; ++s)
+    {
+      fresh.step();
+      stale.step();
+    }
+  double diff = 0, scale = 0;
+  for (std::size_t j = 0; j < fresh.n_surface_nodes(); ++j)
+    {
+      diff = std::max(diff, std::abs(fresh.eta()[j] - stale.eta()[j]));
+      scale = std::max(scale, std::abs(fresh.eta()[j]));
+    }
+  const auto tf = fresh.timings(), ts = stale.timings();
+  std::printf("stale factorisation: max |eta difference| / max |eta| = %.2e; factorisations %zu vs %zu, "
+              "CG solves %zu, %.2f iterations per solve\n",
+              diff / scale, tf.factorizations, ts.factorizations, ts.cg_solves,
+              ts.cg_solves ? double(ts.cg_iterations) / ts.cg_solves : 0.0);
+  EXPECT_LT(diff / scale, 1e-9);
+  EXPECT_LE(ts.factorizations * 6, tf.factorizations);
+  EXPECT_GT(ts.cg_solves, 0u);
+}
