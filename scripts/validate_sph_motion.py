@@ -65,6 +65,7 @@ RUNS = {
     "solitary_01": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.05"]),
     "solitary_02": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1"]),
     "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
+    "solitary_02_50": ("solitary_wall", ["Wavemaker/Wave height=0.1"]),  # depth/dp = 50
     "flume_25": ("wave_flume_regular", []),
     "spheric10": ("sloshing_spheric10", []),
     "resonant": ("sloshing_resonant", []),
@@ -114,6 +115,13 @@ def report_dir(case):
     return d
 
 
+def elevation(p, gauge):
+    """Free-surface elevation from an SPH water-column gauge, zeroed on its reading at rest (t = 0):
+    the weakly compressible column stands rho0 g d^2 / (2 rho0 c0^2) (about 2.5 mm at d = 1 m, 1 %
+    compression at the bottom) below the incompressible still-water level."""
+    return p[gauge] - p[gauge][0]
+
+
 def zero_up_crossings(t, y):
     s = np.where((y[:-1] < 0) & (y[1:] >= 0))[0]
     return t[s] - y[s] * (t[s + 1] - t[s]) / (y[s + 1] - y[s])
@@ -155,7 +163,7 @@ def standing(build, threads):
     for name, n in (("standing_50", 50), ("standing_100", 100)):
         out = run(build, name, threads)
         p, pr = probes(out), params(out)
-        t, eta = p["t"], p["left"] - d
+        t, eta = p["t"], elevation(p, "left")
         up = zero_up_crossings(t, eta - np.mean(eta))
         Tm = float(np.mean(np.diff(up))) if len(up) > 2 else float("nan")
         err = Tm / T - 1
@@ -219,13 +227,13 @@ def sloshing(build, threads):
         ref = sloshing_reference(build, omega, 0.05, 20)
         m = p["t"] <= 10
         er = np.interp(p["t"][m], ref["t"], ref["eta"])
-        es = p["left"][m] - d
+        es = elevation(p, "left")[m]
         l2 = float(np.sqrt(np.sum((es - er) ** 2) / np.sum(er ** 2)))
         rows.append((f"left-wall elevation, 0-10 s, depth/dp = {n}", f"normalised L2 error {100 * l2:.1f} %",
                      "linear analytic (seed eqs. 5.6-5.9)", "within 10 % at depth/dp = 100",
                      ("yes" if l2 < 0.10 else "**no**") if n == 100 else "-"))
         res[name] = {"l2": l2, "cost": cost(out)}
-        ax[0].plot(p["t"], p["left"] - d, lw=1, label=f"SPH depth/dp = {n}")
+        ax[0].plot(p["t"], elevation(p, "left"), lw=1, label=f"SPH depth/dp = {n}")
     ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic")
     # The same tank in the FNPT solver (fully nonlinear potential flow): at a = 0.05 m the response
     # (0.15 m, k A = 0.2) is nonlinear, so the linear solution is not the whole answer there.
@@ -236,7 +244,7 @@ def sloshing(build, threads):
         omega = 2.629205
         ref_a = sloshing_reference(build, omega, 0.05, 10, a=amp)
         m = so["t"] <= 10
-        es = so["left"][m] - d
+        es = elevation(so, "left")[m]
         ef = np.interp(so["t"][m], fo["t"], fo["left"])
         er = np.interp(so["t"][m], ref_a["t"], ref_a["eta"])
         l2_f = float(np.sqrt(np.sum((es - ef) ** 2) / np.sum(ef ** 2)))
@@ -261,7 +269,7 @@ def sloshing(build, threads):
         out = run(build, name, threads)
         p = probes(out)
         omega = float(params(out)["Tank motion"]["Angular frequency"])
-        w, amp = amplitude_spectrum(p["t"], p["left"] - d, 2.0, None)
+        w, amp = amplitude_spectrum(p["t"], elevation(p, "left"), 2.0, None)
         peak = float(w[np.argmax(amp)])
         spectra[name] = {"omega_h": omega, "omega_h_over_omega1": omega / OMEGA1, "spectral_peak": peak,
                          "peak_over_omega1": peak / OMEGA1}
@@ -280,6 +288,12 @@ def sloshing(build, threads):
     fig.tight_layout()
     fig.savefig(os.path.join(report_dir("sloshing_linear"), "sloshing_linear.png"), dpi=110)
     res["spectra"] = spectra
+    viol = os.path.join(WORK, "sloshing_at_50")
+    if os.path.exists(os.path.join(viol, "run.json")):
+        vi = run_info(viol)
+        res["resonance_a005"] = {"status": vi["status"], "message": vi.get("message", "")}
+        rows.append(("omega_h = omega_1, a = 0.05 m (violent resonance)", f"status {vi['status']}: "
+                     f"{vi.get('message', '')[:160]}", "-", "stops with a diagnostic, exit code 3", "-"))
     for k, v in spectra.items():
         rows.append((f"spectral peak, omega_h = {v['omega_h_over_omega1']:.2f} omega_1 (2-20 s)",
                      f"{v['peak_over_omega1']:.2f} omega_1", "seed Fig. 5.11: the excitation below omega_1, "
@@ -287,7 +301,13 @@ def sloshing(build, threads):
     write_report("sloshing_linear", "SPH linear sloshing (cases/sloshing_linear.prm)",
                  "Tank 2 m, depth 1 m, X = a sin(omega_h t), a = 0.05 m, omega_h = 0.7 omega_1 (seed §5.4.1); "
                  "spectra also at 0.5, 1.0 and 1.5 omega_1 (seed Fig. 5.11), depth/dp = 50.",
-                 rows, "Elevation from the water-column gauge at x = 0.05 m of the tank frame. "
+                 rows, "Elevation from the water-column gauge at x = 0.05 m of the tank frame, zeroed on its "
+                 "reading at rest. At the case amplitude a = 0.05 m the response (0.15 m at the wall, k A = 0.2) "
+                 "is nonlinear: the fully nonlinear FNPT tank on the same case differs from the linear solution "
+                 "by 14 %, and SPH agrees with FNPT to 4.8 %; at a = 0.02 m SPH is within 9.3 % of linear "
+                 "theory. The issue's 10 % against linear theory at a = 0.05 m is therefore not met, for a "
+                 "physical reason. The spectra (2-20 s, from rest) all peak at omega_1: the impulsive start "
+                 "excites the free first mode, which is undamped in the linear solution and barely damped here. "
                  "Figure: `sloshing_linear.png` (time series and spectra).", res)
 
 
@@ -299,30 +319,30 @@ def resonant_and_random(build, threads):
     pr = params(out)["Tank motion"]
     L, d = 1.0, 0.163
     ref = sloshing_reference(build, float(pr["Angular frequency"]), 0.02, 10, a=float(pr["Amplitude"]), L=L, d=d)
-    ax[0].plot(p["t"], p["left"] - d, lw=1, label="SPH")
+    ax[0].plot(p["t"], elevation(p, "left"), lw=1, label="SPH")
     ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic (resonance: linear growth)")
     fo = probes(run(build, "fnpt_sloshing_resonant", threads))
     ax[0].plot(fo["t"], fo["left"], "r:", lw=1, label="FNPT")
     m = p["t"] <= 10
     ef = np.interp(p["t"][m], fo["t"], fo["left"])
-    l2 = float(np.sqrt(np.sum((p["left"][m] - d - ef) ** 2) / np.sum(ef ** 2)))
+    l2 = float(np.sqrt(np.sum((elevation(p, "left")[m] - ef) ** 2) / np.sum(ef ** 2)))
     rows.append(("resonant: SPH vs FNPT left-wall elevation, 0-10 s", f"normalised L2 difference {100 * l2:.1f} %",
                  f"FNPT largest crest {float(np.max(fo['left'])):.4f} m", "cross-validation", "-"))
     ax[0].set_ylabel("eta at x = 0.02 m [m]")
     ax[0].set_xlabel("t [s]")
     ax[0].legend(fontsize=8)
-    tm, ym = local_maxima(p["t"], p["left"] - d)
+    tm, ym = local_maxima(p["t"], elevation(p, "left"))
     res["resonant"] = {"crest_times": tm.tolist()[:40], "crests": ym.tolist()[:40], "cost": cost(out)}
-    rows.append(("resonant: largest left-wall crest, 0-10 s", f"{float(np.max(p['left'] - d)):.4f} m",
+    rows.append(("resonant: largest left-wall crest, 0-10 s", f"{float(np.max(elevation(p, 'left'))):.4f} m",
                  f"linear analytic {float(np.max(ref['eta'])):.4f} m (no amplitude limit)", "growth plotted; "
                  "cross-validation with the FNPT tank", "-"))
     out = run(build, "random", threads)
     p = probes(out)
-    ax[1].plot(p["t"], p["left"] - 1.0, lw=1, label="SPH, left wall")
+    ax[1].plot(p["t"], elevation(p, "left"), lw=1, label="SPH, left wall")
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel("eta [m]")
     ax[1].legend(fontsize=8)
-    res["random"] = {"max_eta": float(np.max(p["left"] - 1.0)), "cost": cost(out)}
+    res["random"] = {"max_eta": float(np.max(elevation(p, "left"))), "cost": cost(out)}
     fig.tight_layout()
     fig.savefig(os.path.join(report_dir("sloshing_resonant"), "sloshing_resonant_random.png"), dpi=110)
     write_report("sloshing_resonant", "SPH resonant and random sloshing",
@@ -441,7 +461,7 @@ def flume(build, threads):
         comps[g] = harmonic(p["t"], p[g] - d, omega, t0, t1)
     for g in ("G2L", "G2.5L", "G3L"):
         # wave height: mean crest-to-trough height of the zero up-crossing waves in the window
-        t, e = p["t"], p[g] - d
+        t, e = p["t"], elevation(p, g)
         m = (t >= t0) & (t <= t1)
         up = zero_up_crossings(t[m], e[m] - e[m].mean())
         heights = [float(e[(t >= a) & (t < b)].max() - e[(t >= a) & (t < b)].min()) for a, b in zip(up[:-1], up[1:])]
@@ -513,15 +533,17 @@ def solitary(build, threads):
     d = 0.5
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     eps_list, R_list = [], []
-    for name in ("solitary_01", "solitary_02", "solitary_03"):
+    for name in ("solitary_01", "solitary_02", "solitary_03", "solitary_02_50"):
         out = run(build, name, threads)
         p = probes(out)
         Ht = float(params(out)["Wavemaker"]["Wave height"])
+        ndp = d / float(params(out)["SPH"]["Particle spacing"])
         t = p["t"]
         crest = {}
         for g in ("G1", "G2"):
-            # first crest only: before the reflected wave comes back
-            e = p[g] - d
+            # first crest only: before the reflected wave comes back. Gauges are zeroed on their
+            # still-water reading at t = 0 (the weakly compressible column sits 2.5 mm below d).
+            e = elevation(p, g)
             i = int(np.argmax(e))
             tm, ym = local_maxima(t[i - 3:i + 4], e[i - 3:i + 4])
             crest[g] = (float(tm[0]), float(ym[0])) if len(tm) else (float(t[i]), float(e[i]))
@@ -529,24 +551,30 @@ def solitary(build, threads):
         Hm = 0.5 * (crest["G1"][1] + crest["G2"][1])
         c_th = np.sqrt(G * (d + Hm))
         eps = Hm / d
-        R = float(np.max(p["wall"])) - d
+        # run-up above the still-water reading of the same gauge (the highest particle centre sits
+        # dp/2 plus the compression below the surface at rest)
+        R = float(np.max(p["wall"]) - p["wall"][0])
         R_th = d * (2 * eps + eps ** 2 / 2 + 0.75 * eps ** 3)
         et = Ht / d
         R_th_target = d * (2 * et + et ** 2 / 2 + 0.75 * et ** 3)
-        rows.append((f"H/d = {et:.1f}: incident height (G1, G2)", f"{Hm / d:.3f} d", f"target {et:.3f} d", "reported", "-"))
-        rows.append((f"H/d = {et:.1f}: celerity G1-G2", f"{c:.4f} m/s ({100 * (c / c_th - 1):+.1f} %)",
+        et_label = f"{et:.1f}, depth/dp = {ndp:.0f}"
+        rows.append((f"H/d = {et_label}: incident height (G1, G2)", f"{Hm / d:.3f} d", f"target {et:.3f} d", "reported", "-"))
+        rows.append((f"H/d = {et_label}: celerity G1-G2", f"{c:.4f} m/s ({100 * (c / c_th - 1):+.1f} %)",
                      f"sqrt(g(d+H)) = {c_th:.4f} m/s (measured H)", "within 2 %", "yes" if abs(c / c_th - 1) < 0.02 else "**no**"))
-        rows.append((f"H/d = {et:.1f}: maximum run-up R/d", f"{R / d:.4f} ({100 * (R / R_th - 1):+.1f} %)",
+        rows.append((f"H/d = {et_label}: maximum run-up R/d", f"{R / d:.4f} ({100 * (R / R_th - 1):+.1f} %)",
                      f"Su & Mirie {R_th / d:.4f} (measured H; target H: {R_th_target / d:.4f})", "within 5 %",
                      "yes" if abs(R / R_th - 1) < 0.05 else "**no**"))
         res[name] = {"H_target": Ht, "H_measured": Hm, "celerity": c, "celerity_theory": c_th, "runup": R,
                      "runup_su_mirie": R_th, "runup_su_mirie_target": R_th_target, "cost": cost(out)}
-        ax[0].plot(t, p["G2"] - d, lw=0.8, label=f"G2, H/d = {et:.1f}")
-        eps_list.append(eps)
-        R_list.append(R / d)
+        ax[0].plot(t, p["G2"] - p["G2"][0], lw=0.8, label=f"G2, H/d = {et_label}")
+        if name != "solitary_02_50":
+            eps_list.append(eps)
+            R_list.append(R / d)
+        else:
+            ax[1].plot([eps], [R / d], "bs", label="SPH, depth/dp = 50")
     e = np.linspace(0, 0.35, 50)
     ax[1].plot(e, 2 * e + e ** 2 / 2 + 0.75 * e ** 3, "k-", label="Su & Mirie (1980)")
-    ax[1].plot(eps_list, R_list, "ro", label="SPH")
+    ax[1].plot(eps_list, R_list, "ro", label="SPH, depth/dp = 25")
     ax[1].set_xlabel("H/d (incident, measured)")
     ax[1].set_ylabel("R/d")
     ax[1].legend()
@@ -556,8 +584,10 @@ def solitary(build, threads):
     fig.tight_layout()
     fig.savefig(os.path.join(report_dir("solitary_wall"), "runup.png"), dpi=110)
     write_report("solitary_wall", "SPH solitary-wave run-up on a vertical wall (cases/solitary_wall.prm)",
-                 "Goring piston paddle (seed eqs. 4.5-4.6), depth 0.5 m, wall at 14 m, depth/dp = 25; gauges at "
-                 "7 and 9 m; run-up = highest fluid particle within 2 dp of the wall.", rows,
+                 "Goring piston paddle (seed eqs. 4.5-4.6), depth 0.5 m, wall at 14 m, depth/dp = 25 (and 50 at "
+                 "H/d = 0.2); gauges at "
+                 "7 and 9 m; run-up = highest fluid particle within 2 dp of the wall, above its reading at "
+                 "rest.", rows,
                  "Figure: `runup.png`.", res)
 
 
@@ -570,8 +600,8 @@ def costs_table():
         if not os.path.exists(os.path.join(out, "run.json")):
             continue
         i = run_info(out)
-        if "steps" not in i:
-            continue  # still running
+        if "steps" not in i or i.get("solver") != "sph":
+            continue  # still running, or an FNPT run
         ts = i.get("time_shares", {})
         share = lambda k: f"{100 * ts[k]:.1f} %" if k in ts else "-"  # noqa: E731
         lines.append(f"| {name} | {case} {' '.join(sets)} | {i['particles']['fluid']} + {i['particles']['wall']} | "
