@@ -67,6 +67,7 @@ RUNS = {
     "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
     "solitary_02_50": ("solitary_wall", ["Wavemaker/Wave height=0.1"]),  # depth/dp = 50
     "flume_25": ("wave_flume_regular", []),
+    "flume_50": ("wave_flume_regular", ["SPH/Particle spacing=0.02"]),
     "spheric10": ("sloshing_spheric10", []),
     "resonant": ("sloshing_resonant", []),
     "random": ("sloshing_random", []),
@@ -492,6 +493,21 @@ def flume(build, threads):
                  "below 10 %", "yes" if Kr < 0.10 else "**no**"))
     res.update({"phase_speed": c, "phase_speed_linear": c_lin, "Kr": Kr, "incident_H": 2 * abs(aI),
                 "wavelength": Lw})
+    # depth/dp = 50: the same heights (numerical damping of the wave along the flume)
+    try:
+        p50 = probes(run(build, "flume_50", threads))
+        for g in ("G2L", "G2.5L", "G3L"):
+            t, e = p50["t"], elevation(p50, g)
+            m = (t >= t0) & (t <= t1)
+            up = zero_up_crossings(t[m], e[m] - e[m].mean())
+            H = float(np.mean([e[(t >= a) & (t < b)].max() - e[(t >= a) & (t < b)].min()
+                               for a, b in zip(up[:-1], up[1:])]))
+            rows.append((f"wave height at {g}, depth/dp = 50", f"{H:.4f} m ({100 * (H / H_lin - 1):+.1f} %)",
+                         f"{H_lin:.4f} m", "within 5 %", "yes" if abs(H / H_lin - 1) < 0.05 else "**no**"))
+            res[g]["H_50"] = H
+        res["cost_50"] = cost(os.path.join(WORK, "flume_50"))
+    except MissingRun:
+        pass
     # The FNPT tank with its gauges at the same distances from the paddle (its paddle is imposed at
     # the mean position, x = 0).
     fo = probes(run(build, "fnpt_flume_at_sph_gauges", threads))

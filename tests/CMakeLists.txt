@@ -9,7 +9,9 @@ add_executable(sph_unit_tests
   sph/test_neighbour_search.cc
   sph/test_motion.cc)
 target_link_libraries(sph_unit_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
-gtest_discover_tests(sph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")
+# Two threads here whatever scripts/test.sh sets: the unit tests (neighbour search against brute
+# force, kernels) must see the parallel loops; they are short, so oversubscription does not matter.
+gtest_discover_tests(sph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=2")
 
 # Physics checks at coarse resolution against analytic references and conservation laws.
 add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc)
