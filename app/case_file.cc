@@ -3,9 +3,13 @@
 #include "app/parameters_internal.h"
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/point.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <sstream>
 
@@ -29,6 +33,44 @@ void refuse(const std::string &file, const std::string &entry, const std::string
   std::string msg = "case file '" + file + "': entry '" + entry + "' " + what;
   if (!allowed.empty()) msg += "; allowed: " + allowed;
   throw InputError(msg);
+}
+
+std::string trim(const std::string &s)
+{
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> split(const std::string &s, char sep)
+{
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);)
+    if (!trim(item).empty()) out.push_back(trim(item));
+  return out;
+}
+
+std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
+                                      const std::string &variable, const std::map<std::string, double> &constants,
+                                      double probe_value)
+{
+  auto f = std::make_shared<dealii::FunctionParser<1>>(1);
+  std::string names;
+  for (const auto &[k, v] : constants) names += (names.empty() ? "" : ", ") + k;
+  const std::string allowed = "a muparser expression in " + variable + " (constants " + names + ")";
+  double v = 0;
+  try
+    {
+      f->initialize(variable, text, constants);
+      v = f->value(dealii::Point<1>(probe_value));
+    }
+  catch (const std::exception &)
+    {
+      refuse(file, entry, "'" + text + "' is not a valid formula", allowed);
+    }
+  if (!std::isfinite(v))
+    refuse(file, entry, "'" + text + "' is not finite at " + variable + " = " + str(probe_value), allowed);
+  return [f](double a) { return f->value(dealii::Point<1>(a)); };
 }
 
 } // namespace internal

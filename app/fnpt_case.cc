@@ -163,50 +163,6 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 }
 
-namespace {
-
-std::string trim(const std::string &s)
-{
-  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> split(const std::string &s, char sep)
-{
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, sep);)
-    if (!trim(item).empty()) out.push_back(trim(item));
-  return out;
-}
-
-/// A muparser formula of one variable, checked by evaluating it once.
-std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
-                                      const std::string &variable, const std::map<std::string, double> &constants,
-                                      double probe_value)
-{
-  auto f = std::make_shared<dealii::FunctionParser<1>>(1);
-  const std::string allowed = "a muparser expression in " + variable + " (constants " + [&] {
-    std::string c;
-    for (const auto &[k, v] : constants) c += (c.empty() ? "" : ", ") + k;
-    return c;
-  }() + ")";
-  double v = 0;
-  try
-    {
-      f->initialize(variable, text, constants);
-      v = f->value(dealii::Point<1>(probe_value));
-    }
-  catch (const std::exception &)
-    {
-      refuse(file, entry, "'" + text + "' is not a valid formula", allowed);
-    }
-  if (!std::isfinite(v)) refuse(file, entry, "'" + text + "' is not finite at " + variable + " = " + str(probe_value), allowed);
-  return [f](double a) { return f->value(dealii::Point<1>(a)); };
-}
-
-} // namespace
-
 fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file, const RunSettings &settings)
 {
   using namespace fnpt;

@@ -114,16 +114,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   RunOutput out(dir);
   fnpt::FieldWriter fields(dir);
 
-  nlohmann::json run;
-  run["program"] = "hyflume";
-  run["version"] = program_version();
-  run["case_file"] = cf.path();
-  run["case"] = rs.name;
-  run["description"] = rs.description;
-  run["solver"] = rs.solver;
-  run["status"] = "running";
-  run["message"] = "";
-  run["parameters"] = cf.parameters_json();
+  nlohmann::json run = run_record(cf);
   run["derived"] = {{"time_step", tank->time_step()},
                     {"reference_period", cfg.reference_period},
                     {"reference_wave_speed", cfg.reference_wave_speed},

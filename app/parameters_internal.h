@@ -7,6 +7,11 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
 #include <any>
 #include <sstream>
 #include <string>
@@ -23,6 +28,16 @@ void declare(dealii::ParameterHandler &prm, const std::string &name, const std::
 /// "case file 'F': entry 'Section/entry' <what>; allowed: <allowed>".
 [[noreturn]] void refuse(const std::string &file, const std::string &entry, const std::string &what,
                          const std::string &allowed);
+
+/// The string with leading and trailing blanks removed.
+std::string trim(const std::string &s);
+/// The non-blank items of a `sep`-separated list, each trimmed.
+std::vector<std::string> split(const std::string &s, char sep);
+/// A muparser formula of one variable (deal.II FunctionParser), refused with the entry's name if it
+/// does not parse or is not finite at `probe_value`.
+std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
+                                      const std::string &variable, const std::map<std::string, double> &constants,
+                                      double probe_value);
 
 /// Declarations and reader of the SPH solver's sections (sph_case.cc).
 void declare_sph_parameters(dealii::ParameterHandler &prm);

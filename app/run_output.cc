@@ -18,6 +18,22 @@ namespace fs = std::filesystem;
 
 std::string program_version() { return HYFLUME_VERSION; }
 
+nlohmann::json run_record(const CaseFile &cf)
+{
+  const RunSettings &rs = cf.settings();
+  nlohmann::json run;
+  run["program"] = "hyflume";
+  run["version"] = program_version();
+  run["case_file"] = cf.path();
+  run["case"] = rs.name;
+  run["description"] = rs.description;
+  run["solver"] = rs.solver;
+  run["status"] = "running";
+  run["message"] = "";
+  run["parameters"] = cf.parameters_json();
+  return run;
+}
+
 std::string default_run_directory(const std::string &case_name)
 {
   const std::time_t now = std::time(nullptr);

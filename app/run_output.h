@@ -39,4 +39,9 @@ std::string default_run_directory(const std::string &case_name);
 
 std::string program_version();
 
+class CaseFile;
+/// The opening of run.json, the same for every solver: program, version, case file and name,
+/// description, solver, status "running", every resolved parameter.
+nlohmann::json run_record(const CaseFile &cf);
+
 } // namespace hyflume::app

@@ -202,21 +202,6 @@ std::map<std::string, double> formula_constants(double g)
   return {{"pi", M_PI}, {"g", g}};
 }
 
-std::string trim(const std::string &s)
-{
-  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> split(const std::string &s, char sep)
-{
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, sep);)
-    if (!trim(item).empty()) out.push_back(trim(item));
-  return out;
-}
-
 } // namespace
 
 sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, const RunSettings &settings)
@@ -341,17 +326,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     return std::filesystem::path(p).is_absolute() || case_dir.empty() ? p : case_dir + "/" + p;
   };
   auto time_formula = [&](const std::string &entry, const std::string &expr) {
-    auto f = std::make_shared<dealii::FunctionParser<1>>(1);
-    try
-      {
-        f->initialize("t", expr, formula_constants(c.gravity));
-        (void)f->value(dealii::Point<1>(0.0));
-      }
-    catch (const std::exception &)
-      {
-        refuse(file, entry, "'" + expr + "' is not a valid formula", "a muparser expression in t (constants pi, g)");
-      }
-    return std::function<double(double)>([f](double t) { return f->value(dealii::Point<1>(t)); });
+    return formula(file, entry, expr, "t", formula_constants(c.gravity), 0.0);
   };
   auto table = [&](const std::string &entry, const std::string &name) {
     if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");

@@ -77,16 +77,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   const auto &ps = sim->particles();
   const auto &cfg = sim->config();
 
-  nlohmann::json run;
-  run["program"] = "hyflume";
-  run["version"] = program_version();
-  run["case_file"] = cf.path();
-  run["case"] = rs.name;
-  run["description"] = rs.description;
-  run["solver"] = rs.solver;
-  run["status"] = "running";
-  run["message"] = "";
-  run["parameters"] = cf.parameters_json();
+  nlohmann::json run = run_record(cf);
   run["derived"] = {{"sound_speed", cfg.sound_speed},
                     {"smoothing_length", cfg.smoothing_length()},
                     {"support_radius", cfg.support_radius()},
