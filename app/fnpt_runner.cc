@@ -7,6 +7,8 @@
 #include "fnpt/wave_tank.h"
 #include "fnpt/wavemaker.h"
 
+#include <deal.II/base/multithread_info.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -81,6 +83,9 @@ fnpt::MonitorReport monitor_step(fnpt::BreakingMonitor &mon, const fnpt::Numeric
 
 int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
 {
+  // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
+  // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
+  if (opt.threads > 0) dealii::MultithreadInfo::set_thread_limit(opt.threads);
   const RunSettings &rs = cf.settings();
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
 
@@ -122,6 +127,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                     {"max_dtn_eigenvalue", lambda_max},
                     {"omega_max_dt", omega_max_dt},
                     {"damping_zone_start", cfg.damping.enabled ? cfg.damping.start : cfg.length}};
+  run["threads"] = dealii::MultithreadInfo::n_threads();
   run["mesh"] = {{"cells", tank->n_cells()},
                  {"cells_x", cfg.cells_x},
                  {"cells_z", cfg.cells_z},

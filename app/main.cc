@@ -68,7 +68,7 @@ int main(int argc, char **argv)
   run->add_option("case", case_path, "Case file (.prm) or the name of a bundled case")->required();
   run->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable)");
   run->add_option("--out", out_dir, "Output folder (default: Output/Directory, else runs/<name>-<time>)");
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads, "threads: OpenMP for SPH, TBB (assembly, vector operations) for FNPT (default: all cores)")->check(CLI::Range(1, 1024));
 
   auto *check = app.add_subcommand("check", "Validate a case and print every resolved parameter");
   check->add_option("case", case_path, "Case file (.prm) or the name of a bundled case")->required();

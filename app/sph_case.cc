@@ -132,14 +132,26 @@ void declare_sph_parameters(ParameterHandler &prm)
   declare(prm, "Water depth", "0", Patterns::Double(0), "m",
           "Still-water depth at the paddle for the transfer function; 0: the top of the fluid at x0.");
   declare(prm, "Signal", "regular",
-          Patterns::Selection("regular|second_order|sinusoidal|irregular|solitary|formula|time_series"), "-",
-          "regular: first-order waves of Wave height and Wave period through the linear transfer function "
-          "(thesis eq. 3.53); second_order: with the Madsen (1971) correction of the free second harmonic; "
+          Patterns::Selection("regular|sinusoidal|irregular|solitary|formula|time_series"), "-",
+          "regular: waves of Wave height and Wave period through the linear transfer function (thesis eq. "
+          "3.53), with the second-order correction for Order = 2; "
           "sinusoidal: X = Stroke/2 sin(Angular frequency t); irregular: JONSWAP/Bretschneider sea with "
           "seeded phases; solitary: Goring (1978) paddle motion for a solitary wave of Wave height (thesis "
           "eqs. 4.5-4.6); formula: X(t) from Formula; time_series: X(t) from a CSV file (t, X).");
   declare(prm, "Wave height", "0.1", Patterns::Double(0), "m", "H (regular, solitary) or Hm0 (irregular).");
   declare(prm, "Wave period", "2", Patterns::Double(0), "s", "T (regular) or peak period Tp (irregular).");
+  declare(prm, "Order", "1", Patterns::Integer(1, 2), "-",
+          "regular: 1 linear generation; 2 with the second-order correction that cancels the free second "
+          "harmonic (Second-order theory). Give order 2 a Ramp time: its cos(2 omega t) part would "
+          "otherwise start with a jump.");
+  declare(prm, "Solitary theory", "third-order", Patterns::Selection("first-order|third-order"), "-",
+          "solitary: surface profile the Goring paddle follows: first-order: Boussinesq/KdV sech^2 with c = "
+          "sqrt(g (d + H)) (Goring 1978, seed eqs. 4.5-4.6); third-order: Grimshaw (1971) / Fenton (1972) profile "
+          "and celerity, a closer solitary wave of the Euler equations (less tail, steadier crest).");
+  declare(prm, "Second-order theory", "full", Patterns::Selection("full|long-wave"), "-",
+          "order 2: full: Schaffer (1996) second-order theory with the evanescent modes of both orders; "
+          "long-wave: Madsen (1971) depth-integrated correction, exact only as kh -> 0 (at kh = 0.68 it leaves "
+          "a free second harmonic of 12 % of the bound one, docs/validation/fnpt_second_order).");
   declare(prm, "Stroke", "0.2", Patterns::Double(0), "m", "Sinusoidal signal: full stroke S.");
   declare(prm, "Angular frequency", "3.13", Patterns::Double(0), "rad/s", "Sinusoidal signal: omega.");
   declare(prm, "Ramp time", "0", Patterns::Double(0), "s", "Half-cosine ramp of the paddle signal.");
@@ -359,7 +371,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
       const std::string signal = prm.get("Signal");
       const double ramp_time = prm.get_double("Ramp time");
       std::shared_ptr<const waves::PaddleMotion> motion;
-      if (signal == "regular" || signal == "second_order")
+      if (signal == "regular")
         {
           waves::RegularWaveSpec r;
           r.height = prm.get_double("Wave height");
@@ -367,7 +379,9 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
           r.depth = depth;
           r.paddle = paddle;
           r.hinge_above_bed = wm.hinge_z;
-          r.order = signal == "regular" ? 1 : 2;
+          r.order = prm.get_integer("Order");
+          r.second_order_theory = prm.get("Second-order theory") == "long-wave" ? waves::SecondOrderTheory::long_wave
+                                                                              : waves::SecondOrderTheory::full;
           r.ramp_time = ramp_time;
           r.gravity = c.gravity;
           if (!(r.period > 0)) refuse(file, "Wavemaker/Wave period", "is 0", "a positive period");
@@ -395,7 +409,10 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         {
           if (wm.type != sph::WavemakerType::piston)
             refuse(file, "Wavemaker/Signal", "is solitary for a flap", "solitary waves with a piston");
-          motion = waves::make_goring_solitary_paddle(prm.get_double("Wave height"), depth, c.gravity);
+          motion = waves::make_goring_solitary_paddle(prm.get_double("Wave height"), depth, c.gravity,
+                                                      prm.get("Solitary theory") == "third-order"
+                                                        ? waves::SolitaryTheory::third_order
+                                                        : waves::SolitaryTheory::first_order);
         }
       else
         {

@@ -58,6 +58,8 @@ struct WavemakerConfig
   double height = 0.1; // target wave height H [m]
   double period = 2.0; // T [s]
   int order = 1;       // 1 or 2 (second-order generation)
+  bool second_order_long_wave = false; // order 2: Madsen (1971) instead of the full Schaffer (1996) theory
+  bool solitary_third_order = true;    // solitary: Grimshaw (1971) third-order profile (false: first-order sech^2)
   // sinusoidal
   double stroke = 0.2; // full stroke S [m]
   double omega = 3.13; // angular frequency [rad/s]

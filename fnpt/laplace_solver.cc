@@ -1,6 +1,8 @@
 #include "fnpt/laplace_solver.h"
 
+#include <deal.II/base/graph_coloring.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/work_stream.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -9,7 +11,10 @@
 #include <deal.II/lac/solver_control.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <chrono>
+#include <limits>
 
 namespace hyflume::fnpt {
 
@@ -20,6 +25,29 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+using CellIterator = DoFHandler<2>::active_cell_iterator;
+
+/// Per-thread FEValues for the stiffness assembly (WorkStream scratch data).
+struct StiffnessScratch
+{
+  StiffnessScratch(const Mapping<2> &mapping, const FiniteElement<2> &fe, const Quadrature<2> &quadrature)
+    : fev(mapping, fe, quadrature, update_gradients | update_JxW_values)
+  {}
+  StiffnessScratch(const StiffnessScratch &o)
+    : fev(o.fev.get_mapping(), o.fev.get_fe(), o.fev.get_quadrature(), o.fev.get_update_flags())
+  {}
+  FEValues<2> fev;
+};
+
+/// One cell's stiffness matrix and dofs (WorkStream copy data); bad_x: centre of a cell whose
+/// Jacobian is not positive (the mesh folded), NaN if none.
+struct StiffnessCopy
+{
+  FullMatrix<double> local;
+  std::vector<types::global_dof_index> dofs;
+  double bad_x = std::numeric_limits<double>::quiet_NaN();
+};
 } // namespace
 
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval)
@@ -32,6 +60,13 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
   Ac_.reinit(sparsity_);
   is_surface_.assign(mesh.dof_handler().n_dofs(), false);
   for (auto d : mesh.surface_dofs()) is_surface_[d] = true;
+  colours_ = GraphColoring::make_graph_coloring(
+    mesh.dof_handler().begin_active(), CellIterator(mesh.dof_handler().end()),
+    std::function<std::vector<types::global_dof_index>(const CellIterator &)>([](const CellIterator &cell) {
+      std::vector<types::global_dof_index> dofs(cell->get_fe().n_dofs_per_cell());
+      cell->get_dof_indices(dofs);
+      return dofs;
+    }));
 }
 
 void LaplaceSolver::assemble_and_factorize()
@@ -39,31 +74,45 @@ void LaplaceSolver::assemble_and_factorize()
   auto t0 = std::chrono::steady_clock::now();
   const auto &fe = mesh_.fe();
   const QGauss<2> quadrature(n_q_);
-  FEValues<2> fev(mesh_.mapping(), fe, quadrature, update_gradients | update_JxW_values);
   const unsigned int dpc = fe.n_dofs_per_cell(), nq = quadrature.size();
-  FullMatrix<double> local(dpc, dpc);
-  std::vector<types::global_dof_index> dofs(dpc);
   A_ = 0;
-  for (const auto &cell : mesh_.dof_handler().active_cell_iterators())
-    {
-      fev.reinit(cell);
-      local = 0;
-      for (unsigned int q = 0; q < nq; ++q)
-        {
-          const double jxw = fev.JxW(q);
-          if (!(jxw > 0))
-            throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(cell->center()[0]) + " m");
-          for (unsigned int i = 0; i < dpc; ++i)
-            {
-              const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
-              for (unsigned int j = 0; j <= i; ++j) local(i, j) += gi * fev.shape_grad(j, q);
-            }
-        }
-      for (unsigned int i = 0; i < dpc; ++i)
-        for (unsigned int j = i + 1; j < dpc; ++j) local(i, j) = local(j, i);
-      cell->get_dof_indices(dofs);
-      A_.add(dofs, local);
-    }
+  // Stiffness matrix K_ij = int grad N_i . grad N_j on the current (mapped) geometry, cell by cell
+  // on all threads (deal.II WorkStream; the colours share no dof, so the additions to A run in
+  // parallel too). The cell cost is small (~2 us), hence the large chunks.
+  auto worker = [&](const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy) {
+    FEValues<2> &fev = scratch.fev;
+    fev.reinit(cell);
+    copy.local.reinit(dpc, dpc);
+    copy.dofs.resize(dpc);
+    copy.bad_x = std::numeric_limits<double>::quiet_NaN();
+    for (unsigned int q = 0; q < nq; ++q)
+      {
+        const double jxw = fev.JxW(q);
+        if (!(jxw > 0)) copy.bad_x = cell->center()[0];
+        for (unsigned int i = 0; i < dpc; ++i)
+          {
+            const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
+            for (unsigned int j = 0; j <= i; ++j) copy.local(i, j) += gi * fev.shape_grad(j, q);
+          }
+      }
+    for (unsigned int i = 0; i < dpc; ++i)
+      for (unsigned int j = i + 1; j < dpc; ++j) copy.local(i, j) = copy.local(j, i);
+    cell->get_dof_indices(copy.dofs);
+  };
+  std::atomic<bool> folded{false};
+  std::atomic<double> folded_x{0.0};
+  auto copier = [&](const StiffnessCopy &copy) {
+    if (!std::isnan(copy.bad_x))
+      {
+        folded_x = copy.bad_x;
+        folded = true;
+      }
+    A_.add(copy.dofs, copy.local);
+  };
+  WorkStream::run(colours_, worker, copier, StiffnessScratch(mesh_.mapping(), fe, quadrature), StiffnessCopy(),
+                  2 * MultithreadInfo::n_threads(), 64);
+  if (folded)
+    throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(folded_x.load()) + " m");
   // Ac: identity rows and columns on the Dirichlet (surface) dofs.
   Ac_.copy_from(A_);
   for (types::global_dof_index r = 0; r < Ac_.m(); ++r)

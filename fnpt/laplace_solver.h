@@ -69,6 +69,9 @@ private:
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> A_, Ac_;
   std::vector<bool> is_surface_;
+  // Cells in colours that share no dof (deal.II GraphColoring), so that one colour's local
+  // matrices can be added to A in parallel (WorkStream with coloured iterators).
+  std::vector<std::vector<dealii::DoFHandler<2>::active_cell_iterator>> colours_;
   // The factorisation is a cache of Ac: solve() may refresh it when CG stalls.
   mutable dealii::SparseDirectUMFPACK umfpack_;
   unsigned int refactorization_interval_ = 1;

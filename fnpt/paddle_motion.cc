@@ -50,6 +50,8 @@ std::shared_ptr<const waves::PaddleMotion> make_paddle_motion(const WavemakerCon
         s.paddle = type;
         s.hinge_above_bed = c.hinge_above_bed;
         s.order = c.order;
+        s.second_order_theory =
+          c.second_order_long_wave ? waves::SecondOrderTheory::long_wave : waves::SecondOrderTheory::full;
         s.ramp_time = c.ramp_time;
         s.gravity = gravity;
         return waves::make_regular_paddle(s);
@@ -76,7 +78,9 @@ std::shared_ptr<const waves::PaddleMotion> make_paddle_motion(const WavemakerCon
         return waves::make_irregular_paddle(s);
       }
     case PaddleSignal::solitary:
-      return waves::make_goring_solitary_paddle(c.height, depth, gravity);
+      return waves::make_goring_solitary_paddle(c.height, depth, gravity,
+                                                c.solitary_third_order ? waves::SolitaryTheory::third_order
+                                                                       : waves::SolitaryTheory::first_order);
     case PaddleSignal::formula:
       if (!c.formula) throw std::invalid_argument("wavemaker formula missing");
       return std::make_shared<FormulaPaddle>(c.formula);

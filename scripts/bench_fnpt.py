@@ -2,7 +2,8 @@
 """Benchmark of the FNPT far field (issue 4, section 3): cost per simulated wave period of the
 regular-wave flume (cases/fnpt_flume_regular.prm: d = 1 m, omega = 3.13 rad/s, T = 2.007 s,
 wavelength 5.24 m) made 10, 20, 50 and 100 wavelengths long (plus a two-wavelength damping zone),
-Q2 with 16 surface nodes per wavelength and 4 sigma layers, RK4 at T/50, one core.
+Q2 with 16 surface nodes per wavelength and 4 sigma layers, RK4 at T/50, on --threads threads
+(default 1; the stiffness assembly and deal.II's vector operations use them).
 
 For each length it runs --periods periods (default 5) and reports, from run.json (the solver's own
 timers): wall seconds per simulated period, split into assembly (matrix and Neumann load),
@@ -42,7 +43,7 @@ def wavenumber(omega, d):
 LAMBDA = 2 * math.pi / wavenumber(OMEGA, D)
 
 
-def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50):
+def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50, threads=1):
     length = (n_lambda + 2) * LAMBDA
     cells = int(round((n_lambda + 2) * ppw / 2))  # Q2: two surface nodes per cell
     sets = [f"Geometry/Length={length}", f"FNPT/Mesh/Cells along x={cells}", f"FNPT/Mesh/Cells along z={nz}",
@@ -50,7 +51,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50)
             "Time/Snapshot interval=0", "Time/Probe interval=0.02", f"FNPT/Time stepping/Steps per period={steps_per_period}",
             "Probes/Gauges=x3h: 3; x12: 12", "Probes/Pressure=", "Probes/Velocity=", "Case/Name=bench_fnpt",
             f"FNPT/Mesh/Refactorisation interval={interval}"]
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
+    cmd = [hyflume, "run", CASE, "--out", out, "--threads", str(threads)] + sum([["--set", s] for s in sets], [])
     load0 = os.getloadavg()[0]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
     load1 = os.getloadavg()[0]
@@ -60,7 +61,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50)
     per = lambda s: s / sim * T  # seconds per simulated period
     tm = js["timings"]
     rest = js["wall_seconds"] - tm["assembly"] - tm["factorization"] - tm["solve"]
-    return {"wavelengths": n_lambda, "refactorisation_interval": interval, "steps_per_period": steps_per_period,
+    return {"wavelengths": n_lambda, "threads": threads, "refactorisation_interval": interval, "steps_per_period": steps_per_period,
             "cg_iterations_per_solve": tm.get("cg_iterations", 0) / max(1, tm.get("cg_solves", 0)), "length_m": length, "cells_x": cells, "cells_z": nz, "dofs": js["dofs"],
             "steps": js["steps"], "wall_seconds": js["wall_seconds"],
             "seconds_per_period": per(js["wall_seconds"]), "assembly_per_period": per(tm["assembly"]),
@@ -84,19 +85,20 @@ def main():
                          "preconditioned by the last factorisation in between")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "bench_fnpt", "bench.json"))
     ap.add_argument("--max-load", type=float, default=0.6)
+    ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--force", action="store_true")
     a = ap.parse_args()
     load = os.getloadavg()[0]
     if load > a.max_load and not a.force:
         raise SystemExit(f"load average {load:.2f}: something else is running; refusing to time (--force)")
     res = {"machine": os.uname().nodename, "cpus": os.cpu_count(), "period": T, "wavelength": LAMBDA,
-           "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": 1,
+           "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": a.threads,
            "load_at_start": load, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         for interval in [int(v) for v in a.intervals.split(",")]:
             for n in [int(v) for v in a.lengths.split(",")]:
                 r = run(a.hyflume, os.path.join(tmp, f"l{n}_i{interval}"), n, a.periods, a.ppw, a.nz, interval,
-                        a.steps_per_period)
+                        a.steps_per_period, a.threads)
                 print(json.dumps(r))
                 res["runs"].append(r)
     runs = res["runs"]

@@ -4,9 +4,11 @@
 A piston driven at first order also radiates a spurious free second harmonic, which travels at
 its own speed (2 omega)^2 = g k2 tanh(k2 d) and beats with the bound (Stokes) second harmonic: the
 second-harmonic amplitude is modulated along the flume with the beat length L_b = 2 pi/(2k - k2).
-Second-order generation (Madsen 1971 stroke, waves::second_order_paddle_amplitude) must remove it.
-Runs the case with Order = 1 and Order = 2 (paddle mapped into the mesh) and, for reference, Order
-= 2 with the paddle at its mean position. At 61 gauges (1-16 m) it takes the complex harmonic
+Second-order generation must remove it: the full theory (Schaffer 1996,
+waves::second_order_paddle_complex_amplitude, the default) and, for comparison, Madsen's (1971)
+long-wave stroke (waves::second_order_paddle_amplitude). Runs the case with Order = 1 and Order = 2
+(paddle mapped into the mesh) with either theory and, for reference, Order = 2 with the paddle at
+its mean position. At 61 gauges (1-16 m) it takes the complex harmonic
 amplitudes B_n(x) (least squares over 10 periods) and measures
   * the modulation of |B_2| along the flume, M = (max - min)/(max + min) over x >= 5 d (this is the
     ratio free/bound for a two-wave beat), criterion (issue 4): M < 5 % with second-order generation;
@@ -15,7 +17,7 @@ amplitudes B_n(x) (least squares over 10 periods) and measures
     (Dean & Dalrymple 1984 §11) for the measured first harmonic a1.
 Writes figures, results.json and README.md into docs/validation/fnpt_second_order/.
 
-Usage: /usr/bin/python3 scripts/validate_fnpt_second_order.py [--hyflume build/app/hyflume]
+Usage: /usr/bin/python3 scripts/validate_fnpt_second_order.py [--hyflume build/app/hyflume] [--reuse]
 """
 import argparse
 import csv
@@ -66,10 +68,14 @@ def gauge_positions():
     raise RuntimeError("no gauges in the case")
 
 
+REUSE = False  # --reuse: analyse runs already in --work
+
+
 def run(hyflume, out, sets):
     cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    print("$", " ".join(cmd))
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    if not (REUSE and os.path.exists(os.path.join(out, "run.json"))):
+        print("$", " ".join(cmd))
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "run.json")) as f:
         return json.load(f), read_csv(os.path.join(out, "probes.csv"))
 
@@ -113,7 +119,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_second_order"))
+    ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()
+    global REUSE
+    REUSE = args.reuse
     os.makedirs(OUT, exist_ok=True)
     gauges = gauge_positions()
     res = {"reference": {"k": K1, "kh": K1 * D, "k2_free": K2, "beat_length": LB, "wavelength": 2 * math.pi / K1,
@@ -124,22 +133,27 @@ def main():
     # (15 m) is about the gauge array, so there the least-squares split is the measure.
     shallow = ["Wavemaker/Wave period=2.5", "Wavemaker/Wave height=0.03", "Geometry/Length=30",
                "Absorption/Damping zone/Length=10"]
-    variants = {"order1": (["Wavemaker/Order=1"], T), "order2": ([], T),
+    long_wave = ["Wavemaker/Second-order theory=long-wave"]
+    variants = {"order1": (["Wavemaker/Order=1"], T), "order2": ([], T), "order2_long_wave": (long_wave, T),
                 "order2_mean_position": (["Wavemaker/Geometry=mean_position"], T),
-                "T2.5_order1": (shallow + ["Wavemaker/Order=1"], 2.5), "T2.5_order2": (shallow, 2.5)}
+                "T2.5_order1": (shallow + ["Wavemaker/Order=1"], 2.5), "T2.5_order2": (shallow, 2.5),
+                "T2.5_order2_long_wave": (shallow + long_wave, 2.5)}
     for name, (sets, period) in variants.items():
         js, p = run(args.hyflume, os.path.join(args.work, name), sets + [f"Case/Name=fnpt_second_order_{name}"])
-        res[name] = analyse(p, gauges, period) | {"status": js["status"], "wall_seconds": js["wall_seconds"]}
+        res[name] = analyse(p, gauges, period) | {"status": js["status"], "wall_seconds": js["wall_seconds"],
+                                                   "paddle_x2": float(abs(harmonics(p["t"], p["paddle_x"], period)[1]))}
     checks = {"second-order generation: modulation of the second harmonic below 5 % of the bound harmonic":
               res["order2"]["modulation"] < 0.05,
+              "second-order generation: free/bound below 5 % (least-squares split)": res["order2"]["free_over_bound"] < 0.05,
               "first-order generation shows the free second harmonic (modulation above 5 %)": res["order1"]["modulation"] > 0.05}
     res["checks"] = {k: bool(v) for k, v in checks.items()}
     with open(os.path.join(OUT, "results.json"), "w") as f:
         json.dump(res, f, indent=2)
 
     fig, ax = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
-    for name, st, lab in (("order1", "b-", "first-order generation"), ("order2", "r-", "second order, paddle in the mesh"),
-                          ("order2_mean_position", "g--", "second order, paddle at mean position")):
+    for name, st, lab in (("order1", "b-", "first-order generation"), ("order2", "r-", "second order (full theory), paddle in the mesh"),
+                          ("order2_long_wave", "m-.", "second order (Madsen long-wave), paddle in the mesh"),
+                          ("order2_mean_position", "g--", "second order (full), paddle at mean position")):
         r = res[name]
         ax[0].plot(r["x"], np.array(r["a1"]) / (H / 2), st, lw=1, label=lab)
         ax[1].plot(r["x"], np.array(r["a2"]) / (H / 2), st, lw=1, label=f"{lab}: M = {100 * r['modulation']:.1f} %")
@@ -156,10 +170,15 @@ def main():
     rows = "\n".join(
         f"| {lab} | {100 * res[n]['modulation']:.1f} % | {100 * res[n]['free_over_bound']:.1f} % | {res[n]['bound_fit'] * 1e3:.3f} mm "
         f"({res[n]['bound_over_stokes']:.3f} x Stokes) | {res[n]['H1'] * 1e3:.2f} mm |"
-        for n, lab in (("order1", "T = 2 s, first order (moving paddle)"), ("order2", "T = 2 s, second order (moving paddle), the case"),
-                       ("order2_mean_position", "T = 2 s, second order, paddle at its mean position"),
+        for n, lab in (("order1", "T = 2 s, first order (moving paddle)"),
+                       ("order2", "T = 2 s, second order, full theory (moving paddle), the case"),
+                       ("order2_long_wave", "T = 2 s, second order, Madsen long-wave (moving paddle)"),
+                       ("order2_mean_position", "T = 2 s, second order full, paddle at its mean position"),
                        ("T2.5_order1", "T = 2.5 s (kh = 0.53, H = 0.03 m), first order"),
-                       ("T2.5_order2", "T = 2.5 s, second order")))
+                       ("T2.5_order2", "T = 2.5 s, second order, full theory"),
+                       ("T2.5_order2_long_wave", "T = 2.5 s, second order, Madsen long-wave")))
+    full_over_madsen = res["order2"]["paddle_x2"] / res["order2_long_wave"]["paddle_x2"]
+    res["full_over_madsen_paddle_x2"] = full_over_madsen
     with open(os.path.join(OUT, "README.md"), "w") as fo:
         fo.write(f"""# FNPT second-order wave generation (cases/fnpt_second_order.prm)
 
@@ -175,17 +194,18 @@ over {T0:.0f}-{T1:.0f} s, modulation over x >= 5d. Generated by `scripts/validat
 Criterion (issue 4): with second-order generation the modulation of the second harmonic is below
 5 % of the bound harmonic. All checks: {'passed' if all(checks.values()) else 'FAILED: ' + ', '.join(k for k, v in checks.items() if not v)}.
 
-The second-order stroke is Madsen's (1971) long-wave correction (waves::second_order_paddle_amplitude),
-exact only as kh -> 0; Schaffer's (1996) full second-order transfer function differs from it at
-kh = {K1 * D:.2f} by an amount this test measures (the residual free wave of the second-order run):
-free/bound falls from {100 * res['order1']['free_over_bound']:.0f} % to {100 * res['order2']['free_over_bound']:.1f} % at kh = {res['order2']['kh']:.2f} and from
-{100 * res['T2.5_order1']['free_over_bound']:.0f} % to {100 * res['T2.5_order2']['free_over_bound']:.1f} % at kh = {res['T2.5_order2']['kh']:.2f} (beat length {res['T2.5_order2']['beat_length']:.1f} m, about the
-length of the gauge array, so the modulation M of that run covers less than one beat and the
-least-squares split is the better measure). Meeting the 5 % criterion at kh = 0.68 needs Schaffer's
-full transfer function in waves/ (not implemented there).
+The second-order stroke of the case is the full theory (Schaffer 1996 superharmonic with the
+evanescent modes of both orders, derived in waves/second_order_wavemaker.cc): at kh = {K1 * D:.2f} its
+second-harmonic paddle amplitude (measured on the paddle_x probe) is {full_over_madsen:.3f} x Madsen's (1971) long-wave one, which is exact only as kh -> 0. The
+measured free/bound ratio falls from {100 * res['order1']['free_over_bound']:.0f} % (first order) to {100 * res['order2_long_wave']['free_over_bound']:.1f} % with Madsen's stroke and to
+{100 * res['order2']['free_over_bound']:.1f} % with the full theory; at kh = {res['T2.5_order2']['kh']:.2f}, from {100 * res['T2.5_order1']['free_over_bound']:.0f} % to {100 * res['T2.5_order2_long_wave']['free_over_bound']:.1f} % (Madsen) and
+{100 * res['T2.5_order2']['free_over_bound']:.1f} % (full). (Beat length {res['T2.5_order2']['beat_length']:.1f} m at T = 2.5 s, about the length of the gauge array,
+so the modulation M of that run covers less than one beat and the least-squares split is the
+better measure.) What remains is third-order and numerical: the fully nonlinear tank is an
+independent check of the second-order theory, not a reuse of it.
 The bound amplitude is compared with Stokes second-order theory for the measured first harmonic.
 With the paddle at its mean position the second-order boundary condition lacks the -X phi_xx term
-of its Taylor expansion about x = 0, which Madsen's stroke assumes; the third row shows its effect.
+of its Taylor expansion about x = 0, which both theories assume; the fourth row shows its effect.
 """)
     print(json.dumps({k: (v if not isinstance(v, dict) else {kk: vv for kk, vv in v.items() if not isinstance(vv, list)})
                       for k, v in res.items()}, indent=2))

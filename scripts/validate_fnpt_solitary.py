@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """Validation of the FNPT solitary wave (cases/fnpt_solitary.prm, seed thesis §4.2.2).
 
-Goring (1978) piston, H/d = 0.2, d = 1 m, 40 m flume ending in a vertical wall; the paddle's motion
-is mapped into the mesh (Wavemaker/Geometry = moving; stroke sqrt(16Hd/3) = 1.03 m).
+Goring (1978) piston, H/d = 0.2, d = 1 m, 40 m flume ending in a vertical wall; the paddle follows
+the third-order (Grimshaw 1971) solitary wave (Wavemaker/Solitary theory = third-order) and its
+motion is mapped into the mesh (Wavemaker/Geometry = moving). The first-order (sech^2) paddle runs
+for comparison.
 Independent references and the criteria of issue 4:
   1. amplitude loss between the gauges at 5 m and 35 m (30 depths) below 1 %;
   2. celerity from the crest times at 5 m and 35 m within 0.5 % of sqrt(g (d + H));
@@ -35,7 +37,10 @@ G, D, H, L = 9.81, 1.0, 0.2, 40.0
 EPS = H / D
 K = math.sqrt(3 * H / (4 * D ** 3))
 C0 = math.sqrt(G * (D + H))
-X0 = 3.8 / K  # the Goring target crest starts 3.8/K behind the paddle (waves::goring_crest_offset)
+# The Goring target crest starts 3.8 d/alpha behind the paddle (waves::goring_crest_offset): alpha of
+# the third-order profile (Grimshaw 1971) for the case; the first-order wave (alpha = sqrt(3e/4))
+# starts closer and arrives earlier, inside the same crest windows.
+X0 = 3.8 * D / (math.sqrt(0.75 * EPS) * (1 - 5 / 8 * EPS + 71 / 128 * EPS ** 2))
 R_SU_MIRIE = D * (2 * EPS + EPS ** 2 / 2 + 0.75 * EPS ** 3)
 GAUGES = {"g2": 2, "g5": 5, "g10": 10, "g15": 15, "g20": 20, "g25": 25, "g30": 30, "g35": 35}
 
@@ -103,6 +108,9 @@ def main():
     jp, pp = run(args.hyflume, os.path.join(args.work, "mean_position"),
                  ["Time/Snapshot interval=0", "Wavemaker/Geometry=mean_position", "Case/Name=fnpt_solitary_mean"])
     res["mean_position"] = analyse(pp) | {"status": jp["status"]}
+    jo, po = run(args.hyflume, os.path.join(args.work, "first_order"),
+                 ["Time/Snapshot interval=0", "Wavemaker/Solitary theory=first-order", "Case/Name=fnpt_solitary_first"])
+    res["first_order"] = analyse(po) | {"status": jo["status"]}
     jl, pl = run(args.hyflume, os.path.join(args.work, "lm8"),
                  ["Time/Snapshot interval=0", "Wavemaker/Mapping length=8", "Case/Name=fnpt_solitary_lm8"])
     res["mapping_length_8m"] = analyse(pl) | {"status": jl["status"]}
@@ -125,14 +133,21 @@ def main():
         tt = pm["t"] - tc
         ax[0].plot(tt, pm[n] / H, lw=0.8, label=f"x = {x} m")
     s = np.linspace(-6, 6, 400)
-    ax[0].plot(s, 1 / np.cosh(K * C0 * s) ** 2, "k--", lw=1.2, label="H sech^2(K c t)")
+    ax[0].plot(s, 1 / np.cosh(K * C0 * s) ** 2, "k:", lw=1.0, label="first order H sech^2(K c t)")
+    alpha3 = math.sqrt(0.75 * EPS) * (1 - 5 / 8 * EPS + 71 / 128 * EPS ** 2)
+    c3 = fenton_celerity(EPS)
+    sg, tg = 1 / np.cosh(alpha3 * c3 * s / D), np.tanh(alpha3 * c3 * s / D)
+    eta3 = EPS * sg ** 2 - 0.75 * EPS ** 2 * sg ** 2 * tg ** 2 + EPS ** 3 * (5 / 8 * sg ** 2 * tg ** 2 - 101 / 80 * sg ** 4 * tg ** 2)
+    ax[0].plot(s, D * eta3 / H, "k--", lw=1.2, label="third order (Grimshaw 1971)")
     ax[0].set_xlim(-6, 6)
     ax[0].set_xlabel("t - t_crest [s]")
     ax[0].set_ylabel("eta / H")
-    ax[0].set_title("Moving-paddle FNPT: incident wave at the gauges against the target solitary wave", fontsize=9)
+    ax[0].set_title("Moving-paddle FNPT, third-order paddle: incident wave at the gauges against the target", fontsize=9)
     ax[0].legend(fontsize=7, ncol=3)
     xs = list(GAUGES.values())
-    for key, mk, lab in (("moving", "o-", "paddle mapped into the mesh"), ("mean_position", "s--", "paddle at its mean position")):
+    for key, mk, lab in (("moving", "o-", "third-order profile, paddle mapped into the mesh (the case)"),
+                         ("first_order", "^-.", "first-order (sech^2) profile, paddle in the mesh"),
+                         ("mean_position", "s--", "third order, paddle at its mean position")):
         ax[1].plot(xs, [res[key]["crest_heights"][n] / H for n in GAUGES], mk, label=lab)
     if "fine" in res:
         ax[1].plot(xs, [res["fine"]["crest_heights"][n] / H for n in GAUGES], "x:", label="moving, dx/2, dt/2, 8 layers")
@@ -144,7 +159,8 @@ def main():
     fig.savefig(os.path.join(OUT, "gauges.png"), dpi=120)
 
     fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(pm["t"], pm["wall"] / D, "r-", lw=0.9, label="FNPT, end wall (moving paddle)")
+    ax.plot(pm["t"], pm["wall"] / D, "r-", lw=0.9, label="FNPT, end wall (moving paddle, third order)")
+    ax.plot(po["t"], po["wall"] / D, "m-.", lw=0.8, label="FNPT, end wall (moving paddle, first order)")
     ax.plot(pp["t"], pp["wall"] / D, "b--", lw=0.8, label="FNPT, end wall (mean-position paddle)")
     ax.axhline(R_SU_MIRIE / D, color="k", ls="--", lw=0.8, label="Su & Mirie (1980) R/d")
     ax.set_xlabel("t [s]")
@@ -154,14 +170,16 @@ def main():
     fig.savefig(os.path.join(OUT, "runup.png"), dpi=120)
 
     mp = res["mean_position"]
+    f1 = res["first_order"]
     fine = res.get("fine")
-    fine_row = (f"| moving, 400 x 8, dt = 0.01 s | {100 * fine['amplitude_loss_5_35']:.2f} % | {100 * fine['celerity_error']:+.2f} % | "
+    fine_row = (f"| third order, moving, 400 x 8, dt = 0.01 s | {100 * fine['amplitude_loss_5_35']:.2f} % | {100 * fine['celerity_error']:+.2f} % | "
                 f"{100 * fine['runup_error']:+.2f} % |\n") if fine else ""
     with open(os.path.join(OUT, "README.md"), "w") as fo:
         fo.write(f"""# FNPT solitary wave (cases/fnpt_solitary.prm)
 
-Goring (1978) piston, H/d = {EPS}, d = 1 m, 40 m flume ending in a vertical wall (seed thesis §4.2.2);
-stroke {m['paddle_stroke']:.3f} m. 200 x 6 Q2 cells (0.1 m node spacing), RK4 with dt = 0.02 s. The paddle's
+Goring (1978) piston, H/d = {EPS}, d = 1 m, 40 m flume ending in a vertical wall (seed thesis §4.2.2),
+following the third-order solitary wave of Grimshaw (1971) / Fenton (1972) (`Wavemaker/Solitary theory =
+third-order`); stroke {m['paddle_stroke']:.3f} m. 200 x 6 Q2 cells (0.1 m node spacing), RK4 with dt = 0.02 s. The paddle's
 motion is mapped into the mesh (columns x < L_m = 4 m follow x' = x + X(t)(1 - x/L_m), with the ALE
 terms in the free-surface conditions). Generated by `scripts/validate_fnpt_solitary.py`.
 
@@ -175,22 +193,23 @@ Sensitivity (amplitude loss, celerity error, run-up error):
 
 | run | loss 5 -> 35 m | celerity vs sqrt(g(d+H)) | run-up vs Su & Mirie |
 |---|---|---|---|
-| moving, 200 x 6, dt = 0.02 s (the case) | {100 * m['amplitude_loss_5_35']:.2f} % | {100 * m['celerity_error']:+.2f} % | {100 * m['runup_error']:+.2f} % |
-{fine_row}| moving, L_m = 8 m | {100 * res['mapping_length_8m']['amplitude_loss_5_35']:.2f} % | {100 * res['mapping_length_8m']['celerity_error']:+.2f} % | {100 * res['mapping_length_8m']['runup_error']:+.2f} % |
+| third order, moving, 200 x 6, dt = 0.02 s (the case) | {100 * m['amplitude_loss_5_35']:.2f} % | {100 * m['celerity_error']:+.2f} % | {100 * m['runup_error']:+.2f} % |
+{fine_row}| first order (sech^2, c = sqrt(g(d+H))), moving | {100 * f1['amplitude_loss_5_35']:.2f} % (crest {f1['crest_heights']['g5']:.4f} -> {f1['crest_heights']['g35']:.4f} m) | {100 * f1['celerity_error']:+.2f} % | {100 * f1['runup_error']:+.2f} % |
+| moving, L_m = 8 m | {100 * res['mapping_length_8m']['amplitude_loss_5_35']:.2f} % | {100 * res['mapping_length_8m']['celerity_error']:+.2f} % | {100 * res['mapping_length_8m']['runup_error']:+.2f} % |
 | mean position, 200 x 6 | {100 * mp['amplitude_loss_5_35']:.2f} % (crest {mp['crest_heights']['g5']:.4f} -> {mp['crest_heights']['g35']:.4f} m) | {100 * mp['celerity_error']:+.2f} % | {100 * mp['runup_error']:+.2f} % |
 
 **What the numbers say.** The result does not depend on the discretisation (halving dx and dt and
-going to 8 layers: table above) nor on the mapping length. The amplitude loss and the celerity shortfall
-are therefore not numerical dissipation but the fully nonlinear evolution of the wave that
-Goring's first-order (KdV-based) paddle generates: it is not an exact solitary wave of the Euler
-equations at H/d = 0.2, so it sheds a small dispersive tail and its crest settles slowly (the loss
-per 5 m is {100 * (1 - m['crest_heights']['g15'] / m['crest_heights']['g10']):.2f} % at 10-15 m and {100 * (1 - m['crest_heights']['g35'] / m['crest_heights']['g30']):.2f} % at 30-35 m). With the local crest height
-a = {0.5 * (m['crest_heights']['g5'] + m['crest_heights']['g35']):.4f} m, Fenton's (1972) third-order celerity is {m['celerity_fenton_local_amplitude']:.4f} m/s, and the measured one
-is {100 * m['celerity_error_vs_fenton_local']:+.2f} % from it. The criteria of issue 4 (loss < 1 %, celerity within 0.5 % of
-sqrt(g(d+H)) with the target H) are {'met' if all(checks.values()) else 'not all met'}; meeting them would need a higher-order
-generation signal (e.g. a paddle motion from a fully nonlinear solitary wave, Tanaka 1986, instead
-of Goring's first-order one), which belongs in waves/ and is not implemented.
-With the paddle at its mean position (the other option) the 1.03 m stroke, comparable to the depth,
+going to 8 layers: table above) nor on the mapping length: what remains is the wave the paddle
+makes. Goring's paddle moves with the depth-averaged velocity c eta/(d + eta) of its target, exact
+for any wave of permanent form; what matters is the target. The first-order (KdV) sech^2 wave is not
+a solitary wave of the Euler equations at H/d = 0.2: it sheds a dispersive tail and its crest
+settles slowly ({f1['crest_heights']['g5']:.4f} -> {f1['crest_heights']['g35']:.4f} m, a loss of {100 * f1['amplitude_loss_5_35']:.2f} %, celerity {100 * f1['celerity_error']:+.2f} %). The
+third-order profile (wider: alpha = sqrt(3e/4)(1 - 5e/8 + 71e^2/128)) is close to the exact wave: its
+crest holds at {m['crest_heights']['g10']:.4f}-{m['crest_heights']['g30']:.4f} m from 10 to 30 m (the rise at 35 m, 5 m before the wall, is the start of the
+reflection), and the celerity is {100 * m['celerity_error_vs_fenton_local']:+.2f} % from Fenton's third-order value for the local
+crest ({m['celerity_fenton_local_amplitude']:.4f} m/s). The criteria of issue 4 (loss < 1 %, celerity within 0.5 % of
+sqrt(g(d+H)) with the target H, run-up within 3 %) are {'met' if all(checks.values()) else 'not all met'} with the third-order paddle.
+With the paddle at its mean position (the other option) the {m['paddle_stroke']:.2f} m stroke, comparable to the depth,
 over-generates: the crest grows along the flume ({mp['crest_heights']['g5']:.4f} -> {mp['crest_heights']['g35']:.4f} m) and the run-up is
 {100 * mp['runup_error']:+.1f} % off.
 All checks: {'passed' if all(checks.values()) else 'FAILED: ' + ', '.join(k for k, v in checks.items() if not v)}.

@@ -66,6 +66,14 @@ RUNS = {
     "solitary_02": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1"]),
     "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
     "solitary_02_50": ("solitary_wall", ["Wavemaker/Wave height=0.1"]),  # depth/dp = 50
+    # the same with Goring's first-order (sech^2) target instead of the third-order default
+    "solitary_01_first": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.05",
+                                            "Wavemaker/Solitary theory=first-order"]),
+    "solitary_02_first": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1",
+                                            "Wavemaker/Solitary theory=first-order"]),
+    "solitary_03_first": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15",
+                                            "Wavemaker/Solitary theory=first-order"]),
+    "solitary_02_50_first": ("solitary_wall", ["Wavemaker/Wave height=0.1", "Wavemaker/Solitary theory=first-order"]),
     "flume_25": ("wave_flume_regular", []),
     "flume_50": ("wave_flume_regular", ["SPH/Particle spacing=0.02"]),
     "spheric10": ("sloshing_spheric10", []),
@@ -548,9 +556,11 @@ def solitary(build, threads):
     rows, res = [], {}
     d = 0.5
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    eps_list, R_list = [], []
-    for name in ("solitary_01", "solitary_02", "solitary_03", "solitary_02_50"):
+    eps_list, R_list, eps_first, R_first = [], [], [], []
+    for name in ("solitary_01", "solitary_02", "solitary_03", "solitary_02_50",
+                 "solitary_01_first", "solitary_02_first", "solitary_03_first", "solitary_02_50_first"):
         out = run(build, name, threads)
+        first = name.endswith("_first")
         p = probes(out)
         Ht = float(params(out)["Wavemaker"]["Wave height"])
         ndp = d / float(params(out)["SPH"]["Particle spacing"])
@@ -573,7 +583,7 @@ def solitary(build, threads):
         R_th = d * (2 * eps + eps ** 2 / 2 + 0.75 * eps ** 3)
         et = Ht / d
         R_th_target = d * (2 * et + et ** 2 / 2 + 0.75 * et ** 3)
-        et_label = f"{et:.1f}, depth/dp = {ndp:.0f}"
+        et_label = f"{et:.1f}, depth/dp = {ndp:.0f}" + (", first-order paddle" if first else "")
         rows.append((f"H/d = {et_label}: incident height (G1, G2)", f"{Hm / d:.3f} d", f"target {et:.3f} d", "reported", "-"))
         rows.append((f"H/d = {et_label}: celerity G1-G2", f"{c:.4f} m/s ({100 * (c / c_th - 1):+.1f} %)",
                      f"sqrt(g(d+H)) = {c_th:.4f} m/s (measured H)", "within 2 %", "yes" if abs(c / c_th - 1) < 0.02 else "**no**"))
@@ -582,6 +592,11 @@ def solitary(build, threads):
                      "yes" if abs(R / R_th - 1) < 0.05 else "**no**"))
         res[name] = {"H_target": Ht, "H_measured": Hm, "celerity": c, "celerity_theory": c_th, "runup": R,
                      "runup_su_mirie": R_th, "runup_su_mirie_target": R_th_target, "cost": cost(out)}
+        if first:
+            if "_50" not in name:
+                eps_first.append(eps)
+                R_first.append(R / d)
+            continue
         ax[0].plot(t, p["G2"] - p["G2"][0], lw=0.8, label=f"G2, H/d = {et_label}")
         if name != "solitary_02_50":
             eps_list.append(eps)
@@ -590,7 +605,8 @@ def solitary(build, threads):
             ax[1].plot([eps], [R / d], "bs", label="SPH, depth/dp = 50")
     e = np.linspace(0, 0.35, 50)
     ax[1].plot(e, 2 * e + e ** 2 / 2 + 0.75 * e ** 3, "k-", label="Su & Mirie (1980)")
-    ax[1].plot(eps_list, R_list, "ro", label="SPH, depth/dp = 25")
+    ax[1].plot(eps_list, R_list, "ro", label="SPH, depth/dp = 25 (third-order paddle)")
+    ax[1].plot(eps_first, R_first, "gx", label="SPH, depth/dp = 25, first-order paddle")
     ax[1].set_xlabel("H/d (incident, measured)")
     ax[1].set_ylabel("R/d")
     ax[1].legend()
@@ -600,8 +616,9 @@ def solitary(build, threads):
     fig.tight_layout()
     fig.savefig(os.path.join(report_dir("solitary_wall"), "runup.png"), dpi=110)
     write_report("solitary_wall", "SPH solitary-wave run-up on a vertical wall (cases/solitary_wall.prm)",
-                 "Goring piston paddle (seed eqs. 4.5-4.6), depth 0.5 m, wall at 14 m, depth/dp = 25 (and 50 at "
-                 "H/d = 0.2); gauges at "
+                 "Goring piston paddle (seed eqs. 4.5-4.6) following the third-order (Grimshaw 1971) solitary "
+                 "wave (the first-order sech^2 target for comparison), depth 0.5 m, wall at 14 m, depth/dp = 25 "
+                 "(and 50 at H/d = 0.2); gauges at "
                  "7 and 9 m; run-up = highest fluid particle within 2 dp of the wall, above its reading at "
                  "rest.", rows,
                  "Figure: `runup.png`.", res)

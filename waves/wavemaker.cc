@@ -14,6 +14,7 @@
 #include "waves/dispersion.h"
 
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -224,7 +225,14 @@ std::unique_ptr<PaddleMotion> make_regular_paddle(const RegularWaveSpec &spec)
   check(spec);
   const double omega = 2.0 * pi / spec.period;
   std::vector<HarmonicPaddle::Harmonic> h{{0.5 * regular_wave_stroke(spec), omega, 0.0, 1}};
-  if (spec.order == 2) h.push_back({second_order_paddle_amplitude(spec), 2.0 * omega, 0.0, 2});
+  if (spec.order == 2)
+    {
+      // Re{A2 e^{2 i w t}} = |A2| sin(2 w t + phase), phase = atan2(Re A2, -Im A2).
+      const std::complex<double> A2 = spec.second_order_theory == SecondOrderTheory::full
+                                        ? second_order_paddle_complex_amplitude(spec)
+                                        : std::complex<double>(0.0, -second_order_paddle_amplitude(spec));
+      h.push_back({std::abs(A2), 2.0 * omega, std::atan2(A2.real(), -A2.imag()), 2});
+    }
   return std::make_unique<HarmonicPaddle>(std::move(h), spec.ramp_time);
 }
 
@@ -350,6 +358,14 @@ std::unique_ptr<PaddleMotion> make_irregular_paddle(const IrregularWaveSpec &spe
 
 // ---------------------------------------------------------------------------------------------
 // Goring (1978) solitary-wave paddle.
+//
+// Both profiles are eta/d = E(T) (1 - T^2)-type polynomials in T = tanh(alpha xi / d):
+// eta/d = P'(T) (1 - T^2) with P odd, P(T) = p1 T + p3 T^3 + p5 T^5, because d/dxi of
+// (d/alpha) P(T(xi)) is P'(T) (1 - T^2). Then int eta dxi = d (d/alpha) [P(T)] and
+//   first order: P = e T                                    (eta = H sech^2, alpha = sqrt(3e/4))
+//   third order: P = e T - (e^2/4 + 17 e^3/80) T^3 + 101 e^3/400 T^5
+// (from int s^2 = T, int s^2 t^2 = T^3/3, int s^4 t^2 = T^3/3 - T^5/5, each times d/alpha, and
+// 5/24 - 101/240 = -17/80).
 
 namespace {
 
@@ -357,37 +373,64 @@ namespace {
 /// code uses the same offset, lambda = 3.8/k).
 constexpr double goring_start_phase = 3.8;
 
+struct SolitaryProfile
+{
+  double e, alpha, p1, p3, p5; // e = H/d; P(T) coefficients
+
+  SolitaryProfile(double height, double depth, SolitaryTheory theory) : e(height / depth)
+  {
+    if (theory == SolitaryTheory::first_order)
+      {
+        alpha = std::sqrt(0.75 * e);
+        p1 = e, p3 = 0, p5 = 0;
+      }
+    else
+      {
+        alpha = std::sqrt(0.75 * e) * (1.0 - 5.0 / 8.0 * e + 71.0 / 128.0 * e * e);
+        p1 = e, p3 = -(0.25 * e * e + 17.0 / 80.0 * e * e * e), p5 = 101.0 / 400.0 * e * e * e;
+      }
+  }
+  double P(double T) const { return T * (p1 + T * T * (p3 + T * T * p5)); }
+  double dP(double T) const { return p1 + T * T * (3 * p3 + 5 * p5 * T * T); }
+  double ddP(double T) const { return T * (6 * p3 + 20 * p5 * T * T); }
+  double eta_over_d(double T) const { return dP(T) * (1 - T * T); }                          // E(T)
+  double deta_over_d_dT(double T) const { return ddP(T) * (1 - T * T) - 2 * T * dP(T); }   // E'(T)
+};
+
+double celerity(double height, double depth, double gravity, SolitaryTheory theory)
+{
+  const double e = height / depth;
+  if (theory == SolitaryTheory::first_order) return std::sqrt(gravity * (depth + height));
+  return std::sqrt(gravity * depth * (1.0 + e - e * e / 20.0 - 3.0 * e * e * e / 70.0)); // Grimshaw (1971)
+}
+
 class GoringPaddle : public PaddleMotion
 {
 public:
-  GoringPaddle(double height, double depth, double gravity)
-    : H_(height), d_(depth), K_(std::sqrt(3.0 * height / (4.0 * depth * depth * depth))),
-      c_(std::sqrt(gravity * (depth + height))), x0_(goring_start_phase / K_),
-      amplitude_(height / (K_ * depth)), tanh_start_(std::tanh(goring_start_phase))
+  GoringPaddle(double height, double depth, double gravity, SolitaryTheory theory)
+    : d_(depth), profile_(height, depth, theory), c_(celerity(height, depth, gravity, theory)),
+      K_(profile_.alpha / depth), x0_(goring_start_phase / K_), scale_(depth / profile_.alpha),
+      P_start_(profile_.P(-std::tanh(goring_start_phase)))
   {}
 
-  // Goring's ODE dX/dt = c eta/(d + eta) with eta = H sech^2(theta), theta = K (c t - X - x0),
-  // integrates exactly: d dX = eta (c dt - dX) = (H/K) sech^2(theta) dtheta, so
-  //   X = (H / (K d)) [tanh(theta) + tanh(K x0)]                   (seed thesis eqs. 4.5-4.6),
-  // implicit in X through theta. F(X) = X - (H/(K d)) [tanh theta(X) + tanh K x0] has
-  // F' = 1 + (H/d) sech^2 theta >= 1 and changes sign on [0, 2H/(K d)]: safeguarded Newton.
-  // As t -> inf, X -> (H/(K d)) (1 + tanh 3.8) = 0.9995 sqrt(16 H d / 3) (full stroke 2H/(K d)).
+  // X = (d/alpha) [P(T(xi)) - P(T(-x0))], xi = c t - X - x0, implicit in X. F(X) = X - that has
+  // F' = 1 + eta/d >= 1 and changes sign on [0, full stroke]: safeguarded Newton.
   double position(double t) const override
   {
     if (t <= 0) return 0.0;
-    double lo = 0.0, hi = 2.0 * amplitude_;
-    double X = amplitude_ * (std::tanh(K_ * (c_ * t - x0_)) + tanh_start_); // X = 0 in theta
+    double lo = 0.0, hi = scale_ * (profile_.P(1.0) - P_start_);
+    double X = scale_ * (profile_.P(std::tanh(K_ * (c_ * t - x0_))) - P_start_); // X = 0 in xi
     X = std::min(std::max(X, lo), hi);
     for (int it = 0; it < 100; ++it)
       {
-        const double th = theta(t, X), sech2 = 1.0 / (std::cosh(th) * std::cosh(th));
-        const double F = X - amplitude_ * (std::tanh(th) + tanh_start_);
+        const double T = tanh_phase(t, X);
+        const double F = X - scale_ * (profile_.P(T) - P_start_);
         if (F > 0) hi = X; else lo = X;
-        double next = X - F / (1.0 + H_ / d_ * sech2);
+        double next = X - F / (1.0 + profile_.eta_over_d(T));
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi); // Newton left the bracket: bisect
         const double step = std::abs(next - X);
         X = next;
-        if (step <= 1e-15 * amplitude_) break;
+        if (step <= 1e-15 * hi) break;
       }
     return X;
   }
@@ -395,43 +438,54 @@ public:
   double velocity(double t) const override
   {
     if (t <= 0) return 0.0;
-    const double eta = elevation(t, position(t));
+    const double eta = d_ * profile_.eta_over_d(tanh_phase(t, position(t)));
     return c_ * eta / (d_ + eta);
   }
-  // d2X/dt2 = c d / (d + eta)^2 deta/dt along the paddle, with deta/dt = deta/dtheta dtheta/dt,
-  // deta/dtheta = -2 H sech^2 theta tanh theta and dtheta/dt = K (c - dX/dt).
+  // d2X/dt2 = c d / (d + eta)^2 deta/dt along the paddle, deta/dt = deta/dxi (c - dX/dt),
+  // deta/dxi = d E'(T) dT/dxi = d E'(T) K (1 - T^2).
   double acceleration(double t) const override
   {
     if (t <= 0) return 0.0;
-    const double X = position(t), th = theta(t, X);
-    const double sech2 = 1.0 / (std::cosh(th) * std::cosh(th)), eta = H_ * sech2;
+    const double T = tanh_phase(t, position(t));
+    const double eta = d_ * profile_.eta_over_d(T);
     const double Xdot = c_ * eta / (d_ + eta);
-    const double eta_dot = -2.0 * H_ * sech2 * std::tanh(th) * K_ * (c_ - Xdot);
+    const double eta_dot = d_ * profile_.deta_over_d_dT(T) * K_ * (1 - T * T) * (c_ - Xdot);
     return c_ * d_ / ((d_ + eta) * (d_ + eta)) * eta_dot;
   }
 
 private:
-  double theta(double t, double X) const { return K_ * (c_ * t - X - x0_); }
-  double elevation(double t, double X) const
-  {
-    const double ch = std::cosh(theta(t, X));
-    return H_ / (ch * ch);
-  }
-  double H_, d_, K_, c_, x0_, amplitude_, tanh_start_;
+  double tanh_phase(double t, double X) const { return std::tanh(K_ * (c_ * t - X - x0_)); }
+  double d_;
+  SolitaryProfile profile_;
+  double c_, K_, x0_, scale_, P_start_;
 };
 
 } // namespace
 
-double goring_crest_offset(double height, double depth)
+double goring_crest_offset(double height, double depth, SolitaryTheory theory)
 {
   require(height > 0 && depth > 0, "Goring paddle: height and depth must be positive");
-  return goring_start_phase / std::sqrt(3.0 * height / (4.0 * depth * depth * depth));
+  return goring_start_phase * depth / SolitaryProfile(height, depth, theory).alpha;
 }
 
-std::unique_ptr<PaddleMotion> make_goring_solitary_paddle(double height, double depth, double gravity)
+double solitary_celerity(double height, double depth, double gravity, SolitaryTheory theory)
+{
+  require(height > 0 && depth > 0 && gravity > 0, "solitary wave: height, depth and gravity must be positive");
+  return celerity(height, depth, gravity, theory);
+}
+
+double solitary_elevation(double height, double depth, double xi, SolitaryTheory theory)
+{
+  require(height > 0 && depth > 0, "solitary wave: height and depth must be positive");
+  const SolitaryProfile p(height, depth, theory);
+  return depth * p.eta_over_d(std::tanh(p.alpha * xi / depth));
+}
+
+std::unique_ptr<PaddleMotion> make_goring_solitary_paddle(double height, double depth, double gravity,
+                                                          SolitaryTheory theory)
 {
   require(height > 0 && depth > 0 && gravity > 0, "Goring paddle: height, depth and gravity must be positive");
-  return std::make_unique<GoringPaddle>(height, depth, gravity);
+  return std::make_unique<GoringPaddle>(height, depth, gravity, theory);
 }
 
 } // namespace hyflume::waves

@@ -6,6 +6,7 @@
 // phase 0 (the progressive mode is in phase with the paddle velocity; Dean & Dalrymple 1984 §6.2).
 #pragma once
 
+#include <complex>
 #include <memory>
 #include <vector>
 
@@ -44,6 +45,14 @@ public:
 
 enum class PaddleType { piston, flap };
 
+/// Which second-order correction order 2 adds (see second_order_paddle_complex_amplitude and
+/// second_order_paddle_amplitude).
+enum class SecondOrderTheory
+{
+  full,     // Schaffer (1996) superharmonic, with the evanescent modes of both orders (default)
+  long_wave // Madsen (1971) depth-integrated (flux) correction, exact only as kh -> 0
+};
+
 /// H/S of either paddle type (piston_height_to_stroke or flap_height_to_stroke).
 double paddle_height_to_stroke(PaddleType paddle, double k, double depth, double hinge_above_bed = 0);
 
@@ -55,10 +64,8 @@ struct RegularWaveSpec
   PaddleType paddle = PaddleType::piston;
   double hinge_above_bed = 0; // flap only
   int order = 1;              // 1: linear; 2: with the second-order correction that cancels the
-                              // spurious free second harmonic (Madsen 1971 for the piston;
-                              // Schaffer 1996 regular-wave limit for the flap)
-                              // [as implemented: Madsen's depth-integrated argument applied to the
-                              // flap; see second_order_paddle_amplitude and wavemaker.cc]
+                              // spurious free second harmonic, by `second_order_theory`
+  SecondOrderTheory second_order_theory = SecondOrderTheory::full;
   double ramp_time = 0;       // [s], 0: no ramp
   double gravity = 9.81;
 };
@@ -74,8 +81,22 @@ double regular_wave_stroke(const RegularWaveSpec &spec);
 /// h_e = (h - l)/2 for a hinge at l >= 0 above the bed. Long-wave theory: see wavemaker.cc.
 double second_order_paddle_amplitude(const RegularWaveSpec &spec);
 
+/// Full second-order theory (Schaffer 1996, superharmonic self-interaction of a regular wave;
+/// derivation in second_order_wavemaker.cc): the complex amplitude A2 [m] of the second-harmonic
+/// paddle displacement X2 = Re{A2 e^{2 i omega t}} that, added to X = (S/2) sin(omega t), leaves no
+/// free progressive second harmonic. Piston and flap (any hinge height). The evanescent series of
+/// both orders are summed to M = `evanescent_modes` and 2M modes and Richardson-extrapolated
+/// (the truncation error falls like 1/M); M = 200 is converged to about 1e-5 relative.
+/// In the long-wave limit kh -> 0 it tends to Madsen's -i second_order_paddle_amplitude(spec).
+std::complex<double> second_order_paddle_complex_amplitude(const RegularWaveSpec &spec, int evanescent_modes = 200);
+
+/// H/S of the first-order modal solution used by the full theory (progressive amplitude of the
+/// eigenfunction expansion): equals paddle_height_to_stroke, a check of that machinery.
+double first_order_modal_height_to_stroke(const RegularWaveSpec &spec, int evanescent_modes = 200);
+
 /// Regular waves from a target height and period through the transfer function.
-/// X(t) = R(t) (S/2) sin(omega t) [+ R(t)^2 A2 sin(2 omega t) for order 2], R = ramp.
+/// X(t) = R(t) (S/2) sin(omega t) [+ R(t)^2 Re{A2 e^{2 i omega t}} for order 2], R = ramp, with A2
+/// from spec.second_order_theory (long_wave: A2 = -i second_order_paddle_amplitude).
 std::unique_ptr<PaddleMotion> make_regular_paddle(const RegularWaveSpec &spec);
 
 /// A paddle driven with a given stroke and frequency, X = (S/2) sin(omega t) with the ramp
@@ -121,15 +142,37 @@ WaveComponents irregular_components(const IrregularWaveSpec &spec);
 /// X(t) = R(t) sum (a_n / m1(k_n)) sin(2 pi f_n t + phi_n), m1 = H/S of the paddle.
 std::unique_ptr<PaddleMotion> make_irregular_paddle(const IrregularWaveSpec &spec);
 
-/// Goring (1978) solitary-wave paddle: dX/dt = c eta(X, t) / (depth + eta(X, t)) with
-/// eta = H sech^2(K (c t - X - x0)), K = sqrt(3H/(4 d^3)), c = sqrt(g (d + H)) (seed thesis eqs.
-/// 4.5-4.6), solved by Newton iteration at every t. The motion starts at t = 0 at rest where
-/// eta/H ~ 2e-3 and the full stroke is S = sqrt(16 H d / 3).
-/// Here x0 = goring_crest_offset(H, d) = 3.8 / K (eta/H = sech^2(3.8) = 2.0e-3 at t = 0): the
-/// target wave is SolitaryWave(H, d, -x0, g).
-std::unique_ptr<PaddleMotion> make_goring_solitary_paddle(double height, double depth, double gravity = 9.81);
+/// Surface profile of the solitary wave that the Goring paddle follows.
+enum class SolitaryTheory
+{
+  first_order, // Boussinesq/KdV: eta = H sech^2(K xi), K = sqrt(3H/(4 d^3)), c = sqrt(g (d + H))
+               // (Goring 1978; seed thesis eqs. 4.5-4.6)
+  third_order  // Grimshaw (1971) / Fenton (1972): eta/d = e s^2 - 3/4 e^2 s^2 t^2
+               // + e^3 (5/8 s^2 t^2 - 101/80 s^4 t^2), s = sech(alpha xi/d), t = tanh(alpha xi/d),
+               // alpha = sqrt(3e/4) (1 - 5/8 e + 71/128 e^2), c^2 = g d (1 + e - e^2/20 - 3 e^3/70),
+               // e = H/d
+};
 
-/// Distance x0 = 3.8 / K [m] by which the Goring target crest starts behind the paddle.
-double goring_crest_offset(double height, double depth);
+/// Goring's (1978) solitary-wave paddle: the paddle moves with the depth-averaged velocity of the
+/// target wave, dX/dt = c eta(xi) / (d + eta(xi)), xi = c t - X - x0 (exact for any wave of
+/// permanent form, by mass conservation), for the profile of `theory`. With d dX = eta dxi the ODE
+/// integrates to X = (1/d) int_{-x0}^{xi} eta dxi', closed-form for both profiles and solved for X
+/// by safeguarded Newton at every t (seed thesis eqs. 4.5-4.6 for the first-order profile). The
+/// motion starts at t = 0 at rest where eta/H ~ 2e-3 and the full stroke is
+/// (1/d) int eta dxi (first order: sqrt(16 H d / 3)).
+/// Here x0 = goring_crest_offset(H, d, theory) = 3.8 d / alpha (eta/H ~ sech^2(3.8) = 2.0e-3 at
+/// t = 0; alpha d^-1 = K at first order): the first-order target wave is SolitaryWave(H, d, -x0, g).
+std::unique_ptr<PaddleMotion> make_goring_solitary_paddle(double height, double depth, double gravity = 9.81,
+                                                          SolitaryTheory theory = SolitaryTheory::first_order);
+
+/// Distance x0 [m] by which the Goring target crest starts behind the paddle.
+double goring_crest_offset(double height, double depth, SolitaryTheory theory = SolitaryTheory::first_order);
+
+/// Celerity c [m/s] of the solitary wave of `theory` (first order sqrt(g (d + H)); third order
+/// Grimshaw 1971).
+double solitary_celerity(double height, double depth, double gravity, SolitaryTheory theory);
+
+/// Surface elevation eta [m] of the solitary wave of `theory` at distance xi [m] from its crest.
+double solitary_elevation(double height, double depth, double xi, SolitaryTheory theory);
 
 } // namespace hyflume::waves

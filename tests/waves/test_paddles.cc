@@ -1,5 +1,6 @@
 // Paddle motions: ramp, analytic derivatives, regular first- and second-order strokes (Madsen
-// 1971 and its flap analogue), sinusoidal paddle, Goring (1978) solitary-wave paddle.
+// 1971 and its flap analogue; the full Schaffer 1996 theory), sinusoidal paddle, Goring (1978)
+// solitary-wave paddle.
 #include "waves/analytic_waves.h"
 #include "waves/wavemaker.h"
 
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <string>
 #include <memory>
 #include <stdexcept>
@@ -122,6 +124,7 @@ TEST(RegularPaddle, PistonSecondOrderIsMadsenFormula)
       spec.period = 2.0;
       spec.depth = depth;
       spec.order = 2;
+      spec.second_order_theory = SecondOrderTheory::long_wave;
       spec.ramp_time = 2.0;
       const auto paddle = make_regular_paddle(spec);
       const double omega = 2 * pi / spec.period, k = reference_wavenumber(omega, depth, g), kh = k * depth;
@@ -161,6 +164,7 @@ TEST(RegularPaddle, SecondOrderAmplitudeMatchesNumericalDepthIntegratedCondition
         spec.paddle = piston ? PaddleType::piston : PaddleType::flap;
         spec.hinge_above_bed = piston ? 0.0 : l_over_h * h;
         spec.order = 2;
+        spec.second_order_theory = SecondOrderTheory::long_wave;
         const double w = 2 * pi / T, k = reference_wavenumber(w, h, g), kh = k * h;
         const double S = regular_wave_stroke(spec);
         const double zh = -h + spec.hinge_above_bed;
@@ -204,6 +208,116 @@ TEST(RegularPaddle, SecondOrderAmplitudeMatchesNumericalDepthIntegratedCondition
           }
       }
   hyflume::waves::test::record("max_relative_error_vs_numerical_condition", worst);
+}
+
+// The full theory (Schaffer 1996; waves/second_order_wavemaker.cc). Its first-order part is an
+// eigenfunction expansion whose progressive amplitude must be the closed-form transfer function.
+TEST(FullSecondOrderTheory, FirstOrderModalSolutionIsTheTransferFunction)
+{
+  for (double T : {1.0, 2.0, 4.0})
+    for (double l : {-100.0, -0.2, 0.0, 0.15})
+      {
+        RegularWaveSpec spec;
+        spec.period = T;
+        spec.depth = 0.4;
+        spec.paddle = l < -50 ? PaddleType::piston : PaddleType::flap;
+        spec.hinge_above_bed = l < -50 ? 0.0 : l;
+        const double k = reference_wavenumber(2 * pi / T, spec.depth, spec.gravity);
+        EXPECT_NEAR(first_order_modal_height_to_stroke(spec) /
+                      paddle_height_to_stroke(spec.paddle, k, spec.depth, spec.hinge_above_bed), 1.0, 1e-12)
+          << "T = " << T << ", hinge = " << l;
+      }
+}
+
+// As kh -> 0 the evanescent modes and the depth variation of the second-order flux vanish and the
+// full theory must reduce to Madsen's (1971) long-wave formula; at kh = 0.68 (the FNPT case) the
+// two differ by a fifth, the difference cases/fnpt_second_order measures.
+TEST(FullSecondOrderTheory, PistonTendsToMadsenInTheLongWaveLimit)
+{
+  struct Case { double period, tolerance; };
+  for (Case c : {Case{16.0, 1e-3}, Case{8.0, 1e-3}, Case{4.0, 1e-2}})
+    {
+      RegularWaveSpec spec;
+      spec.height = 0.04;
+      spec.period = c.period;
+      spec.depth = 0.4;
+      const std::complex<double> A2 = second_order_paddle_complex_amplitude(spec);
+      const double madsen = second_order_paddle_amplitude(spec);
+      const double kh = reference_wavenumber(2 * pi / c.period, spec.depth, spec.gravity) * spec.depth;
+      EXPECT_NEAR(-A2.imag() / madsen, 1.0, c.tolerance) << "kh = " << kh; // sin(2wt) part
+      EXPECT_LT(std::abs(A2.real()), c.tolerance * madsen) << "kh = " << kh; // cos(2wt) part
+      hyflume::waves::test::record("full_over_madsen_at_kh_" + std::to_string(kh), -A2.imag() / madsen);
+    }
+  RegularWaveSpec spec; // the FNPT case
+  spec.height = 0.04;
+  spec.period = 2.0;
+  spec.depth = 0.4;
+  const double ratio = std::abs(second_order_paddle_complex_amplitude(spec)) / second_order_paddle_amplitude(spec);
+  hyflume::waves::test::record("full_over_madsen_at_kh_0.680", ratio);
+  EXPECT_GT(ratio, 1.1);
+}
+
+// The evanescent series, Richardson-extrapolated from M and 2M modes, is converged at the default
+// M = 200: it agrees with M = 800 to 1e-4 for pistons and flaps, in shallow and deep water.
+TEST(FullSecondOrderTheory, EvanescentSeriesConverges)
+{
+  double worst = 0;
+  for (double T : {1.0, 2.0, 4.0})
+    for (double l : {-100.0, 0.0, 0.1})
+      {
+        RegularWaveSpec spec;
+        spec.height = 0.04;
+        spec.period = T;
+        spec.depth = 0.4;
+        spec.paddle = l < -50 ? PaddleType::piston : PaddleType::flap;
+        spec.hinge_above_bed = l < -50 ? 0.0 : l;
+        const std::complex<double> a200 = second_order_paddle_complex_amplitude(spec, 200),
+                                   a800 = second_order_paddle_complex_amplitude(spec, 800);
+        const double e = std::abs(a200 - a800) / std::abs(a800);
+        EXPECT_LT(e, 1e-4) << "T = " << T << ", hinge = " << l;
+        worst = std::max(worst, e);
+      }
+  hyflume::waves::test::record("max_relative_change_200_to_800_modes", worst);
+}
+
+// A flap hinged far below the bed moves almost uniformly over the depth: its full second-order
+// stroke tends to the piston's (relative difference O(h / |l|)).
+TEST(FullSecondOrderTheory, FlapWithADeepHingeTendsToThePiston)
+{
+  RegularWaveSpec piston;
+  piston.height = 0.04;
+  piston.period = 2.0;
+  piston.depth = 0.4;
+  RegularWaveSpec flap = piston;
+  flap.paddle = PaddleType::flap;
+  const std::complex<double> ap = second_order_paddle_complex_amplitude(piston);
+  for (double l : {-40.0, -400.0})
+    {
+      flap.hinge_above_bed = l;
+      const double e = std::abs(second_order_paddle_complex_amplitude(flap) - ap) / std::abs(ap);
+      EXPECT_LT(e, 5 * piston.depth / std::abs(l)) << "hinge " << l << " m";
+    }
+}
+
+// make_regular_paddle with order 2 adds Re{A2 e^{2 i w t}} of the selected theory (default full).
+TEST(FullSecondOrderTheory, RegularPaddleUsesTheComplexAmplitude)
+{
+  for (PaddleType type : {PaddleType::piston, PaddleType::flap})
+    {
+      RegularWaveSpec spec;
+      spec.height = 0.04;
+      spec.period = 2.0;
+      spec.depth = 0.4;
+      spec.paddle = type;
+      spec.hinge_above_bed = 0.1;
+      spec.order = 2;
+      const std::complex<double> A2 = second_order_paddle_complex_amplitude(spec);
+      const auto p = make_regular_paddle(spec);
+      const double w = 2 * pi / spec.period, t0 = spec.period; // one period after the start
+      EXPECT_NEAR(cosine_coefficient(*p, w, 2, t0), A2.real(), 1e-9);
+      EXPECT_NEAR(sine_coefficient(*p, w, 2, t0), -A2.imag(), 1e-9);
+      EXPECT_NEAR(sine_coefficient(*p, w, 1, t0), 0.5 * regular_wave_stroke(spec), 1e-9);
+    }
 }
 
 TEST(RegularPaddle, DerivativesAreConsistentIncludingRampAndSecondOrder)
@@ -306,4 +420,56 @@ TEST_F(GoringPaddle, MotionIsMonotoneAndDerivativesConsistent)
       previous = X;
     }
   expect_consistent_derivatives(*paddle, times(0.0, t_end, 50), std::sqrt(16 * H * d / 3), 1 / (K * c), "Goring");
+}
+
+// The third-order profile (Grimshaw 1971, Fenton 1972), written out here independently of the
+// polynomial form of wavemaker.cc, and the Goring paddle that follows it.
+TEST(GoringPaddleThirdOrder, ProfileCelerityAndTrajectory)
+{
+  const double d = 1.0, g = 9.81;
+  for (double e : {0.1, 0.2, 0.3})
+    {
+      const double H = e * d;
+      const double alpha = std::sqrt(0.75 * e) * (1 - 5.0 / 8 * e + 71.0 / 128 * e * e);
+      auto eta = [&](double xi) {
+        const double s = 1 / std::cosh(alpha * xi / d), t = std::tanh(alpha * xi / d);
+        return d * (e * s * s - 0.75 * e * e * s * s * t * t + e * e * e * (5.0 / 8 * s * s * t * t - 101.0 / 80 * std::pow(s, 4) * t * t));
+      };
+      for (double xi : {0.0, 0.3, -1.0, 2.5, 7.0})
+        EXPECT_NEAR(solitary_elevation(H, d, xi, SolitaryTheory::third_order), eta(xi), 1e-15) << "xi = " << xi;
+      EXPECT_NEAR(solitary_elevation(H, d, 0.0, SolitaryTheory::third_order), H, 1e-15); // crest height H
+      // Celerity: Grimshaw's c^2 against Fenton's (1972) c/sqrt(gd) = 1 + e/2 - 3e^2/20 + 3e^3/56,
+      // the same to third order.
+      const double c = solitary_celerity(H, d, g, SolitaryTheory::third_order);
+      EXPECT_NEAR(c / std::sqrt(g * d), 1 + e / 2 - 3 * e * e / 20 + 3 * e * e * e / 56, 2 * std::pow(e, 4));
+
+      // Trajectory against RK4 integration of dX/dt = c eta(c t - X - x0)/(d + eta).
+      const auto paddle = make_goring_solitary_paddle(H, d, g, SolitaryTheory::third_order);
+      const double x0 = goring_crest_offset(H, d, SolitaryTheory::third_order);
+      // Starts almost at rest: sech^2(3.8) = 2.0e-3 times the tail factor 1 - 3e/4 + 5e^2/8 of the profile.
+      EXPECT_NEAR(eta(-x0) / H, 2.0e-3 * (1 - 0.75 * e + 5.0 / 8 * e * e), 0.02e-3);
+      auto rhs = [&](double t, double X) {
+        const double h = eta(c * t - X - x0);
+        return c * h / (d + h);
+      };
+      const double t_end = (2 * x0 + 12 * d / alpha) / c;
+      const int n = 20000;
+      const double dt = t_end / n;
+      double X = 0, max_error = 0;
+      for (int i = 0; i < n; ++i)
+        {
+          const double t = i * dt;
+          const double k1 = rhs(t, X), k2 = rhs(t + dt / 2, X + dt / 2 * k1), k3 = rhs(t + dt / 2, X + dt / 2 * k2),
+                       k4 = rhs(t + dt, X + dt * k3);
+          X += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+          max_error = std::max(max_error, std::abs(X - paddle->position(t + dt)));
+        }
+      const double volume = simpson(eta, -x0, 40 * d / alpha, 40000); // the wave's volume per unit width
+      EXPECT_LT(max_error, 1e-9 * volume / d) << "e = " << e;
+      // The paddle displaces the wave's volume: X(inf) d = int eta dxi from the start phase on.
+      EXPECT_NEAR(paddle->position(20 * t_end) * d / volume, 1.0, 1e-9) << "e = " << e;
+      expect_consistent_derivatives(*paddle, times(0.0, t_end, 50), volume / d, d / (alpha * c), "Goring third order");
+      // The third-order wave is wider than the first-order one (alpha < sqrt(3e/4)): larger stroke.
+      EXPECT_GT(volume / d, std::sqrt(16 * H * d / 3) * 0.999);
+    }
 }
