@@ -4,7 +4,9 @@
 #include "app/parameters_internal.h"
 
 #include "fnpt/config.h"
+#include "waves/analytic_waves.h"
 #include "waves/dispersion.h"
+#include "waves/wavemaker.h"
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
@@ -86,8 +88,13 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 
   prm.enter_subsection("Wavemaker");
-  declare(prm, "Type", "none", Patterns::Selection("none|piston|flap"), "-",
-          "Paddle at x = 0, imposed as Neumann data (see Geometry); none: a fixed wall.");
+  declare(prm, "Type", "none", Patterns::Selection("none|piston|flap|relaxation"), "-",
+          "piston, flap: a paddle at x = 0, imposed as Neumann data (see Geometry); relaxation: no paddle, a "
+          "relaxation zone on [0, Relaxation length] blends the free surface toward the regular wave of Wave "
+          "height and Wave period (Order 1: Airy, 2: Stokes second order; Jacobsen et al. 2012), which it "
+          "generates and behind which it absorbs; none: a fixed wall.");
+  declare(prm, "Relaxation length", "0", Patterns::Double(0), "m",
+          "relaxation: length of the generation zone at x = 0; 0: 1.5 wavelengths of the target.");
   declare(prm, "Geometry", "mean_position", Patterns::Selection("mean_position|moving"), "-",
           "mean_position: the paddle condition on x = 0 (error O(stroke/wavelength)); moving (piston only): on "
           "x = X(t), the columns x < L_m following x' = x + X(t) (1 - x/L_m), with ALE terms in the "
@@ -132,6 +139,11 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 
   prm.enter_subsection("Absorption");
+  prm.enter_subsection("Relaxation zone");
+  declare(prm, "Length", "0", Patterns::Double(0), "m",
+          "Length of a relaxation zone toward still water that ends at the far wall (Jacobsen et al. 2012 "
+          "weight); 0: none. An alternative or addition to the damping zone; aim for 1.5-2 wavelengths.");
+  prm.leave_subsection();
   prm.enter_subsection("Damping zone");
   declare(prm, "Length", "0", Patterns::Double(0), "m",
           "Length L_d of the damping zone that ends at the far wall; 0: none. Aim for 1.5-2 wavelengths.");
@@ -228,10 +240,14 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
 
   auto &wm = c.wavemaker;
   std::string wm_formula;
+  bool relaxation_generation = false;
+  double relaxation_generation_length = 0, relaxation_absorption_length = 0;
   prm.enter_subsection("Wavemaker");
   {
     const std::string type = prm.get("Type");
     wm.type = type == "piston" ? WavemakerType::piston : type == "flap" ? WavemakerType::flap : WavemakerType::none;
+    relaxation_generation = type == "relaxation";
+    relaxation_generation_length = prm.get_double("Relaxation length");
     wm.hinge_above_bed = prm.get_double("Hinge height");
     wm.geometry = prm.get("Geometry") == "moving" ? PaddleGeometry::moving : PaddleGeometry::mean_position;
     wm.mapping_length = prm.get_double("Mapping length");
@@ -264,6 +280,9 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
 
   double damping_length = 0;
   prm.enter_subsection("Absorption");
+  prm.enter_subsection("Relaxation zone");
+  relaxation_absorption_length = prm.get_double("Length");
+  prm.leave_subsection();
   prm.enter_subsection("Damping zone");
   damping_length = prm.get_double("Length");
   c.damping.strength = prm.get_double("Strength");
@@ -392,7 +411,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
         case PaddleSignal::solitary:
           if (!(wm.height > 0) || wm.height > 0.6 * d0)
             refuse(file, "Wavemaker/Wave height", "is " + str(wm.height) + " m for a solitary wave in " + str(d0) + " m",
-                   "0 < H <= 0.6 d (Goring's paddle is a first-order theory)");
+                   "0 < H <= 0.6 d (the first- and third-order solitary waves of the Goring paddle are weakly nonlinear theories)");
           {
             // Effective period of the solitary wave: the time its elevation stays above 2e-3 H.
             const double K = std::sqrt(3 * wm.height / (4 * d0 * d0 * d0)), cs = std::sqrt(c.gravity * (d0 + wm.height));
@@ -408,6 +427,60 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                    "a motion that starts at the rest position, X(0) = 0");
           break;
         }
+    }
+
+  // --- relaxation-zone wavemaker -----------------------------------------------------------
+  if (relaxation_generation)
+    {
+      if (tm.enabled)
+        refuse(file, "Wavemaker/Type", "is relaxation in a moving tank", "none when Geometry/Tank motion is set");
+      if (wm.signal != PaddleSignal::regular)
+        refuse(file, "Wavemaker/Signal", "is not regular for Type = relaxation", "regular (Airy or Stokes target)");
+      if (!(wm.period > 0)) refuse(file, "Wavemaker/Wave period", "is " + str(wm.period) + " s", "a positive period");
+      if (!(wm.height > 0)) refuse(file, "Wavemaker/Wave height", "is " + str(wm.height) + " m", "a positive height");
+      omega_ref = 2 * M_PI / wm.period;
+      k_ref = waves::wavenumber(omega_ref, d0, c.gravity);
+      const double wavelength = 2 * M_PI / k_ref;
+      const double Hmax = 0.142 * std::tanh(k_ref * d0) * wavelength;
+      if (wm.height > Hmax)
+        refuse(file, "Wavemaker/Wave height", "is " + str(wm.height) + " m, above the Miche breaking limit " + str(Hmax) +
+                                                " m for T = " + str(wm.period) + " s in " + str(d0) + " m",
+               "H < 0.142 tanh(kh) lambda");
+      const double Lr = relaxation_generation_length > 0 ? relaxation_generation_length : 1.5 * wavelength;
+      if (!(Lr < 0.5 * L))
+        refuse(file, "Wavemaker/Relaxation length", "is " + str(Lr) + " m, not below half the flume (" + str(L) + " m)",
+               "0 < length < Geometry/Length / 2 (0: 1.5 wavelengths)");
+      if (std::abs(c.depth_at(Lr) - d0) > 1e-9 * d0)
+        refuse(file, "Geometry/Bathymetry", "changes the depth inside the relaxation zone [0, " + str(Lr) + "] m",
+               "a constant depth over the generation zone (the target is a constant-depth wave)");
+      // The target: Airy (Order 1) or Stokes second order (Order 2), ramped by R(t) (seed eq. 5.5).
+      std::shared_ptr<const waves::AiryWave> airy;
+      std::shared_ptr<const waves::StokesSecondOrderWave> stokes;
+      if (wm.order == 2) stokes = std::make_shared<waves::StokesSecondOrderWave>(wm.height, wm.period, d0, c.gravity);
+      else airy = std::make_shared<waves::AiryWave>(wm.height, wm.period, d0, 0.0, c.gravity);
+      const double ramp_time = wm.ramp_time;
+      fnpt::RelaxationZoneConfig zone;
+      zone.start = 0;
+      zone.length = Lr;
+      zone.at_far_end = false;
+      zone.target = [airy, stokes, ramp_time](double x, double t, double &eta, double &phis) {
+        const double R = waves::ramp(t, ramp_time);
+        if (stokes)
+          {
+            const double e = stokes->elevation(x, t);
+            eta = R * e;
+            phis = R * stokes->potential(x, e, t);
+          }
+        else
+          {
+            const double e = airy->elevation(x, t);
+            eta = R * e;
+            phis = R * airy->potential(x, e, t);
+          }
+      };
+      zone.description = std::string(wm.order == 2 ? "Stokes second-order" : "Airy") + " wave H = " + str(wm.height) +
+                         " m, T = " + str(wm.period) + " s generated by a relaxation zone on [0, " + str(Lr) + "] m";
+      c.relaxation.push_back(std::move(zone));
     }
 
   // --- reference period and time step -----------------------------------------------------
@@ -451,10 +524,30 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
       if (!(damping_length < L))
         refuse(file, "Absorption/Damping zone/Length", "is " + str(damping_length) + " m, not shorter than the flume (" + str(L) + " m)",
                "0 <= length < Geometry/Length");
+      if (!c.relaxation.empty() && !(L - damping_length > c.relaxation.front().length))
+        refuse(file, "Absorption/Damping zone/Length", "is " + str(damping_length) + " m: the zone would reach the generation zone",
+               "a length below Geometry/Length minus Wavemaker/Relaxation length");
       c.damping.enabled = true;
       c.damping.length = damping_length;
       c.damping.start = L - damping_length;
       if (!(c.damping.omega > 0)) c.damping.omega = 2 * M_PI / c.reference_period;
+    }
+
+  // --- relaxation zone toward still water at the far end -------------------------------------
+  if (relaxation_absorption_length > 0)
+    {
+      const double start = L - relaxation_absorption_length;
+      const double inner = c.relaxation.empty() ? 0.0 : c.relaxation.front().length;
+      if (!(start > inner))
+        refuse(file, "Absorption/Relaxation zone/Length", "is " + str(relaxation_absorption_length) +
+                                                            " m: the zone would reach the wavemaker or its generation zone",
+               "a length below Geometry/Length minus the generation zone");
+      fnpt::RelaxationZoneConfig zone;
+      zone.start = start;
+      zone.length = relaxation_absorption_length;
+      zone.at_far_end = true;
+      zone.description = "relaxation zone toward still water on [" + str(start) + ", " + str(L) + "] m";
+      c.relaxation.push_back(std::move(zone));
     }
 
   // --- initial condition ------------------------------------------------------------------------

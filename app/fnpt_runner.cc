@@ -145,6 +145,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
        << " dofs, dt = " << tank->time_step() << " s (omega_max dt = " << num(omega_max_dt) << "), output " << dir;
   out.log(head.str());
   if (cfg.tank_motion.enabled) out.log("tank motion " + cfg.tank_motion.description + " (solved in the tank frame)");
+  for (const auto &zone : cfg.relaxation) out.log(zone.description);
 
   // Per-step record of the conserved quantities and the monitor (mass and energy every step).
   std::ofstream steps_csv(std::filesystem::path(dir) / "steps.csv");

@@ -103,6 +103,22 @@ struct DampingZoneConfig
   double omega = 0;             // [rad/s]; the reader resolves 0 to the wavemaker's frequency
 };
 
+/// Relaxation zone on [start, start + length] (Jacobsen, Fuhrman & Fredsoe 2012, Int. J. Numer.
+/// Meth. Fluids 70:1073): after every time step the free surface is blended toward a target,
+///   chi <- (1 - w) chi + w chi_target,   w(s) = (exp(s^3.5) - 1) / (e - 1),   chi = eta, phi~,
+/// with s = 0 at the inner edge and s = 1 at the end of the flume the zone leans on. With a wave
+/// as target it generates that wave and absorbs what comes back to it (a wavemaker without a
+/// paddle); with still water as target it absorbs.
+struct RelaxationZoneConfig
+{
+  double start = 0, length = 0; // [m]
+  bool at_far_end = false;      // false: leans on x = 0 (s = 1 there); true: on x = Length
+  /// Target surface elevation eta [m] and surface potential phi~ = phi(x, eta, t) [m^2/s] at
+  /// (x, t); empty: still water.
+  std::function<void(double x, double t, double &eta, double &phis)> target;
+  std::string description;      // for the log
+};
+
 struct GaugeSpec
 {
   std::string name;
@@ -168,6 +184,7 @@ struct FnptConfig
   WavemakerConfig wavemaker;
   TankMotionConfig tank_motion;
   DampingZoneConfig damping;
+  std::vector<RelaxationZoneConfig> relaxation; // applied in order after every step
   MonitorConfig monitor;
 
   std::vector<GaugeSpec> gauges;          // eta [m]

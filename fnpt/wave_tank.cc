@@ -43,6 +43,22 @@ NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::
   const std::size_t n = x.size();
   nu.resize(n);
   for (std::size_t j = 0; j < n; ++j) nu[j] = damping.coefficient(x[j]);
+  for (const RelaxationZoneConfig &z : cfg.relaxation)
+    {
+      if (!(z.length > 0) || z.start < 0 || z.start + z.length > cfg.length * (1 + 1e-12))
+        throw std::invalid_argument("relaxation zone [" + fmt(z.start) + ", " + fmt(z.start + z.length) +
+                                    "] m is not inside the flume [0, " + fmt(cfg.length) + "] m");
+      RelaxationNodes r;
+      for (std::size_t j = 0; j < n; ++j)
+        {
+          // s: 0 at the inner edge, 1 at the end the zone leans on.
+          const double s = z.at_far_end ? (x[j] - z.start) / z.length : (z.start + z.length - x[j]) / z.length;
+          if (s <= 0 || s > 1 + 1e-12) continue;
+          r.node.push_back(j);
+          r.weight.push_back(std::expm1(std::pow(std::min(s, 1.0), 3.5)) / std::expm1(1.0));
+        }
+      relaxation.push_back(std::move(r));
+    }
   eta.assign(n, 0.0);
   phis.assign(n, 0.0);
   for (std::size_t j = 0; j < n; ++j)
@@ -50,6 +66,25 @@ NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::
       if (cfg.initial_elevation) eta[j] = cfg.initial_elevation(x[j]);
       if (cfg.initial_potential) phis[j] = cfg.initial_potential(x[j]);
       if (cfg.tank_motion.enabled) phis[j] -= cfg.tank_motion.velocity0 * x[j];
+    }
+}
+
+void NumericalWaveTank::Impl::relax(double time)
+{
+  const auto &x = mesh.surface().x();
+  for (std::size_t z = 0; z < relaxation.size(); ++z)
+    {
+      const auto &target = cfg.relaxation[z].target;
+      const RelaxationNodes &r = relaxation[z];
+      for (std::size_t i = 0; i < r.node.size(); ++i)
+        {
+          const std::size_t j = r.node[i];
+          double eta_target = 0, phis_target = 0;
+          if (target) target(x[j], time, eta_target, phis_target);
+          const double w = r.weight[i];
+          eta[j] += w * (eta_target - eta[j]);
+          phis[j] += w * (phis_target - phis[j]);
+        }
     }
 }
 
@@ -271,6 +306,7 @@ void NumericalWaveTank::step()
     }
   d.t = t + dt;
   ++d.steps;
+  d.relax(d.t);
   d.evaluated = false;
   d.phi_t_current = false;
   if (d.cfg.filter_interval > 0 && d.steps % d.cfg.filter_interval == 0)

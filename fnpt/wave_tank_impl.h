@@ -29,6 +29,14 @@ struct NumericalWaveTank::Impl
   Wavemaker wavemaker;
   DampingZone damping;
   std::vector<double> nu; // damping coefficient at the surface nodes
+  struct RelaxationNodes
+  {
+    std::vector<std::size_t> node;  // surface nodes inside the zone
+    std::vector<double> weight;     // w at those nodes
+  };
+  std::vector<RelaxationNodes> relaxation; // one per cfg.relaxation zone
+  /// Blend eta, phis toward the relaxation targets at time `time` (after a step).
+  void relax(double time);
 
   bool moving_paddle = false; // Wavemaker geometry `moving` (piston): columns follow the paddle
   double t = 0, dt = 0;

@@ -56,6 +56,12 @@ double AiryWave::elevation(double x, double t) const
   return 0.5 * H_ * std::cos(k_ * x - omega_ * t + phase_);
 }
 
+double AiryWave::potential(double x, double z, double t) const
+{
+  // (g a / omega) cosh k(z+d)/cosh kd = (a omega / k) cosh k(z+d)/sinh kd by the dispersion relation.
+  return 0.5 * H_ * omega_ / k_ * cosh_over_sinh(k_, z, d_) * std::sin(k_ * x - omega_ * t + phase_);
+}
+
 FieldSample AiryWave::sample(double x, double z, double t) const
 {
   const double a = 0.5 * H_, th = k_ * x - omega_ * t + phase_;
@@ -113,6 +119,16 @@ double StokesSecondOrderWave::elevation(double x, double t) const
   const double th = k_ * x - omega_ * t;
   return 0.5 * H_ * std::cos(th)
          + k_ * H_ * H_ / 16.0 * stokes_eta2_factor(k_ * d_) * std::cos(2.0 * th);
+}
+
+double StokesSecondOrderWave::potential(double x, double z, double t) const
+{
+  const double k = k_, h = d_, th = k * x - omega_ * t;
+  // cosh 2k(h+z)/sinh^4 kh written with exponentials as in sample(): no overflow for large kh.
+  const double e2 = std::exp(-2.0 * k * h), m2 = -std::expm1(-2.0 * k * h);
+  const double c2s4 = 8.0 * std::exp(2.0 * k * z) * e2 * (1.0 + std::exp(-4.0 * k * (h + z))) / (m2 * m2 * m2 * m2);
+  return 0.5 * H_ * omega_ / k * cosh_over_sinh(k, z, h) * std::sin(th) +
+         3.0 * H_ * H_ * omega_ / 32.0 * c2s4 * std::sin(2.0 * th);
 }
 
 FieldSample StokesSecondOrderWave::sample(double x, double z, double t) const

@@ -26,6 +26,8 @@ public:
   double depth(double) const override { return d_; }
   double wavenumber() const { return k_; }
   double omega() const { return omega_; }
+  /// Velocity potential phi(x, z, t) [m^2/s] (u = phi_x, w = phi_z), the profile continued above z = 0.
+  double potential(double x, double z, double t) const;
 private:
   double H_, T_, d_, phase_, g_, rho_, omega_, k_;
 };
@@ -43,6 +45,9 @@ public:
   double depth(double) const override { return d_; }
   double wavenumber() const { return k_; }
   double omega() const { return omega_; }
+  /// Velocity potential phi(x, z, t) [m^2/s] to second order,
+  /// (a omega / k) cosh k(z+h)/sinh kh sin th + (3 H^2 omega / 32) cosh 2k(z+h)/sinh^4 kh sin 2th.
+  double potential(double x, double z, double t) const;
 private:
   double H_, T_, d_, g_, rho_, omega_, k_;
 };

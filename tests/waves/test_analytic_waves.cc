@@ -385,3 +385,28 @@ TEST(LinearStandingWave, SatisfiesFieldEquationsWallsBedAndFreeSurface)
         EXPECT_NEAR(wave.sample(x, 0.0, t).p, rho * g * eta, 1e-9);
       }
 }
+
+// The potentials (used as relaxation-zone targets by the FNPT tank) are those of the velocities:
+// grad phi = (u, w) by central differences, at and below the still-water level and up to a crest.
+TEST(WavePotentials, GradientIsTheVelocity)
+{
+  const double H = 0.1, T = 2.0, d = 1.0, h = 1e-5;
+  const AiryWave airy(H, T, d, 0.3);
+  const StokesSecondOrderWave stokes(H, T, d);
+  double worst = 0;
+  for (double x : linspace(0.0, 5.0, 6))
+    for (double z : {-d, -0.6, -0.2, 0.0, 0.04})
+      for (double t : {0.0, 0.7})
+        {
+          const FieldSample fa = airy.sample(x, std::min(z, airy.elevation(x, t)), t);
+          const FieldSample fs = stokes.sample(x, std::min(z, stokes.elevation(x, t)), t);
+          const double za = std::min(z, airy.elevation(x, t)), zs = std::min(z, stokes.elevation(x, t));
+          const double ua = central_difference([&](double s) { return airy.potential(s, za, t); }, x, h);
+          const double wa = central_difference([&](double s) { return airy.potential(x, s, t); }, za, h);
+          const double us = central_difference([&](double s) { return stokes.potential(s, zs, t); }, x, h);
+          const double ws = central_difference([&](double s) { return stokes.potential(x, s, t); }, zs, h);
+          for (double e : {ua - fa.u, wa - fa.w, us - fs.u, ws - fs.w}) worst = std::max(worst, std::abs(e));
+        }
+  EXPECT_LT(worst, 1e-8);
+  record("max_gradient_minus_velocity", worst);
+}
