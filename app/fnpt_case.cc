@@ -64,7 +64,12 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   declare(prm, "Refactorisation interval", "1", Patterns::Integer(1, 1000), "-",
           "Factorise the Laplace matrix (UMFPACK) every N RK stages; in between, CG preconditioned by the last "
           "factorisation solves with the current matrix to 1e-12 (falls back to a fresh factorisation if CG "
-          "stalls). 1: factorise every stage.");
+          "stalls). 1: factorise every stage. With mumps or amg: rebuild the factorisation or the AMG hierarchy "
+          "every N stages, CG on the current matrix in between.");
+  declare(prm, "Linear solver", "umfpack", Patterns::Selection("umfpack|mumps|amg"), "-",
+          "umfpack: sparse direct (UMFPACK through deal.II), serial; mumps: sparse direct Cholesky (MUMPS through "
+          "PETSc); amg: CG to 1e-12 with hypre BoomerAMG (PETSc). mumps and amg distribute the matrix rows over "
+          "the ranks of mpirun -np N (the mesh and the free surface are replicated; rank 0 writes the output).");
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   declare(prm, "Time step", "0", Patterns::Double(0), "s",
@@ -225,6 +230,10 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                                                                  : LayerDistribution::uniform;
   c.quadrature_extra = prm.get_integer("Extra quadrature points");
   c.refactorization_interval = prm.get_integer("Refactorisation interval");
+  {
+    const std::string ls = prm.get("Linear solver");
+    c.linear_solver = ls == "mumps" ? LinearSolverType::mumps : ls == "amg" ? LinearSolverType::amg : LinearSolverType::umfpack;
+  }
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   c.time_step = prm.get_double("Time step");

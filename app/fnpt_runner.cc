@@ -4,15 +4,17 @@
 #include "app/run_output.h"
 #include "fnpt/breaking_monitor.h"
 #include "fnpt/field_output.h"
+#include "fnpt/parallel.h"
 #include "fnpt/wave_tank.h"
 #include "fnpt/wavemaker.h"
 
-#include <deal.II/base/multithread_info.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -85,9 +87,15 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
 {
   // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
   // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
-  if (opt.threads > 0) dealii::MultithreadInfo::set_thread_limit(opt.threads);
+  if (opt.threads > 0) fnpt::set_thread_limit(opt.threads);
   const RunSettings &rs = cf.settings();
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
+
+  // Under mpirun the serial UMFPACK cannot run (OpenMPI and MPICH/PMI set these).
+  for (const char *v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char *n = std::getenv(v); n && std::atoi(n) > 1 && cfg.linear_solver == fnpt::LinearSolverType::umfpack)
+      throw InputError("case file '" + cf.path() + "': entry 'FNPT/Mesh/Linear solver' is umfpack (serial) in a run on " +
+                       std::string(n) + " MPI ranks; allowed with mpirun: mumps or amg");
 
   // Set-up first: a refused set-up leaves no output folder behind.
   std::unique_ptr<fnpt::NumericalWaveTank> tank;
@@ -113,10 +121,26 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                      num(omega_max_dt) + "); allowed: dt <= " +
                      num(2.0 * std::sqrt(2.0) / std::sqrt(cfg.gravity * lambda_max)) + " s");
 
-  const std::string dir = !opt.output_directory.empty() ? opt.output_directory
-                          : !rs.output_directory.empty() ? rs.output_directory
-                                                         : default_run_directory(rs.name);
+  // Every MPI rank runs the same replicated surface and writes the same files: rank 0 writes them
+  // to the output folder, the others to a scratch folder removed at the end.
+  const int rank = fnpt::mpi_rank();
+  std::string dir = !opt.output_directory.empty() ? opt.output_directory
+                    : !rs.output_directory.empty() ? rs.output_directory
+                                                   : default_run_directory(rs.name);
+  if (rank > 0)
+    dir = (std::filesystem::temp_directory_path() /
+           ("hyflume-" + std::to_string(::getpid()) + "-rank" + std::to_string(rank))).string();
+  struct ScratchRemover
+  {
+    std::string path;
+    ~ScratchRemover()
+    {
+      std::error_code ec;
+      if (!path.empty()) std::filesystem::remove_all(path, ec);
+    }
+  } scratch{rank > 0 ? dir : std::string()};
   RunOutput out(dir);
+  if (rank > 0) out.set_echo(false);
   fnpt::FieldWriter fields(dir);
 
   nlohmann::json run = run_record(cf);
@@ -127,7 +151,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                     {"max_dtn_eigenvalue", lambda_max},
                     {"omega_max_dt", omega_max_dt},
                     {"damping_zone_start", cfg.damping.enabled ? cfg.damping.start : cfg.length}};
-  run["threads"] = dealii::MultithreadInfo::n_threads();
+  run["threads"] = fnpt::thread_count();
+  run["mpi_ranks"] = fnpt::mpi_size();
   run["mesh"] = {{"cells", tank->n_cells()},
                  {"cells_x", cfg.cells_x},
                  {"cells_z", cfg.cells_z},
@@ -171,7 +196,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   double max_volume_drift = 0, max_crest_ratio = 0, max_slope = 0, max_sawtooth = 0, min_jacobian = 1;
 
   const auto t0 = std::chrono::steady_clock::now();
-  Progress progress(rs.end_time, out, opt.terminal);
+  Progress progress(rs.end_time, out, opt.terminal && rank == 0);
   double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval;
   std::string status = "ok", message;
   int code = 0;

@@ -59,7 +59,7 @@ void RunOutput::log(const std::string &line, bool echo)
 {
   log_ << line << '\n';
   log_.flush();
-  if (echo) std::cout << line << std::endl;
+  if (echo && echo_) std::cout << line << std::endl;
 }
 
 void RunOutput::open_probes(const std::vector<std::string> &names)

@@ -19,8 +19,10 @@ public:
 
   const std::string &directory() const { return dir_; }
 
-  /// Appends a line to log.txt and echoes it to standard output.
+  /// Appends a line to log.txt and echoes it to standard output (unless set_echo(false)).
   void log(const std::string &line, bool echo = true);
+  /// false: never echo (the MPI ranks other than 0 of an FNPT run).
+  void set_echo(bool echo) { echo_ = echo; }
 
   /// Starts probes.csv with the header "t,<names...>".
   void open_probes(const std::vector<std::string> &names);
@@ -32,6 +34,7 @@ public:
 private:
   std::string dir_;
   std::ofstream log_, probes_;
+  bool echo_ = true;
 };
 
 /// Folder name for a run that names none: runs/<name>-<YYYYmmdd-HHMMSS>.

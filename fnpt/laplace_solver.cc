@@ -1,20 +1,32 @@
 #include "fnpt/laplace_solver.h"
 
+#include "fnpt/parallel.h"
+
 #include <deal.II/base/graph_coloring.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/work_stream.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+
+#include <petscksp.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <chrono>
 #include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 namespace hyflume::fnpt {
 
@@ -50,7 +62,172 @@ struct StiffnessCopy
 };
 } // namespace
 
-LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval)
+// ---------------------------------------------------------------------------------------------
+// MPI/PETSc environment (fnpt/parallel.h).
+
+namespace {
+std::unique_ptr<Utilities::MPI::MPI_InitFinalize> mpi_session;
+} // namespace
+
+void ensure_parallel_environment()
+{
+  if (mpi_session) return;
+  static int argc = 1;
+  static char name[] = "hyflume";
+  static char *argv_storage[] = {name, nullptr};
+  static char **argv = argv_storage;
+  // MPI_InitFinalize also starts PETSc. Thread limit numbers::invalid_unsigned_int: keep deal.II's
+  // thread default (set_thread_limit below may lower it).
+  mpi_session = std::make_unique<Utilities::MPI::MPI_InitFinalize>(argc, argv, numbers::invalid_unsigned_int);
+  std::atexit([] { mpi_session.reset(); });
+}
+
+int mpi_rank() { return mpi_session ? static_cast<int>(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) : 0; }
+int mpi_size() { return mpi_session ? static_cast<int>(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) : 1; }
+
+void set_thread_limit(unsigned int threads)
+{
+  if (threads > 0) MultithreadInfo::set_thread_limit(threads);
+}
+unsigned int thread_count() { return MultithreadInfo::n_threads(); }
+
+// ---------------------------------------------------------------------------------------------
+// PETSc backend: the rows [n r / P, n (r + 1) / P) of Ac on rank r of P, one KSP for both
+// Laplace problems of a geometry. Direct: MUMPS Cholesky (PREONLY). Iterative: CG to 1e-12
+// preconditioned by hypre BoomerAMG. With a refactorisation interval N > 1 the preconditioner
+// (the MUMPS factorisation or the AMG hierarchy) is rebuilt at every N-th assembly only and CG
+// runs on the current matrix in between (KSPSetReusePreconditioner).
+
+namespace {
+void petsc_check(PetscErrorCode ierr, const char *what)
+{
+  if (ierr != 0) throw std::runtime_error(std::string("PETSc error in ") + what + " (code " + std::to_string(ierr) + ")");
+}
+} // namespace
+
+struct LaplaceSolver::Petsc
+{
+  MPI_Comm comm = MPI_COMM_WORLD;
+  types::global_dof_index begin = 0, end = 0, n = 0;
+  std::vector<int> counts, displacements; // rows per rank, first row per rank (MPI_Allgatherv)
+  PETScWrappers::MPI::SparseMatrix A;
+  PETScWrappers::MPI::Vector x, b;
+  KSP ksp = nullptr;
+  bool iterative = false;
+  std::vector<types::global_dof_index> cols;
+  std::vector<PetscScalar> vals;
+  std::vector<double> gathered;
+
+  Petsc(const SparsityPattern &pattern, LinearSolverType type, unsigned int interval)
+  {
+    n = pattern.n_rows();
+    const int P = mpi_size(), r = mpi_rank();
+    counts.resize(P);
+    displacements.resize(P);
+    for (int q = 0; q < P; ++q)
+      {
+        const auto b0 = n * q / P, b1 = n * (q + 1) / P;
+        displacements[q] = static_cast<int>(b0);
+        counts[q] = static_cast<int>(b1 - b0);
+      }
+    begin = n * r / P;
+    end = n * (r + 1) / P;
+    IndexSet owned(n);
+    owned.add_range(begin, end);
+    owned.compress();
+    DynamicSparsityPattern dsp(n);
+    for (types::global_dof_index row = 0; row < n; ++row)
+      for (auto it = pattern.begin(row); it != pattern.end(row); ++it) dsp.add(row, it->column());
+    A.reinit(owned, owned, dsp, comm);
+    x.reinit(owned, comm);
+    b.reinit(owned, comm);
+    gathered.resize(n);
+
+    iterative = type == LinearSolverType::amg || interval > 1;
+    petsc_check(KSPCreate(comm, &ksp), "KSPCreate");
+    PC pc;
+    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    if (type == LinearSolverType::amg)
+      {
+        petsc_check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
+        petsc_check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType(boomeramg)");
+      }
+    else
+      {
+        petsc_check(PCSetType(pc, PCCHOLESKY), "PCSetType(cholesky)");
+        petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType(mumps)");
+      }
+    petsc_check(KSPSetType(ksp, iterative ? KSPCG : KSPPREONLY), "KSPSetType");
+    if (iterative)
+      {
+        // Relative to the right-hand side, as the UMFPACK-preconditioned CG: 1e-12.
+        petsc_check(KSPSetTolerances(ksp, 1e-12, 1e-300, PETSC_DEFAULT, 1000), "KSPSetTolerances");
+        petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+        petsc_check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+      }
+  }
+  ~Petsc()
+  {
+    if (ksp) KSPDestroy(&ksp);
+  }
+
+  /// Copies this rank's rows of Ac and hands them to the KSP; rebuild: a new preconditioner
+  /// (factorisation or AMG hierarchy) now.
+  void load(const SparseMatrix<double> &Ac, bool rebuild)
+  {
+    for (types::global_dof_index row = begin; row < end; ++row)
+      {
+        cols.clear();
+        vals.clear();
+        for (auto it = Ac.begin(row); it != Ac.end(row); ++it)
+          {
+            cols.push_back(it->column());
+            vals.push_back(it->value());
+          }
+        A.set(row, cols, vals);
+      }
+    A.compress(VectorOperation::insert);
+    petsc_check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
+    petsc_check(KSPSetReusePreconditioner(ksp, rebuild ? PETSC_FALSE : PETSC_TRUE), "KSPSetReusePreconditioner");
+    if (rebuild) petsc_check(KSPSetUp(ksp), "KSPSetUp (factorisation / AMG set-up)");
+  }
+
+  /// Solves Ac x = rhs (x starts from `guess` when iterative); the whole solution on every rank.
+  /// Returns the iterations (0 for the direct solve).
+  int solve(const Vector<double> &rhs, const Vector<double> &guess, Vector<double> &solution)
+  {
+    PetscScalar *pb, *px;
+    petsc_check(VecGetArray(b, &pb), "VecGetArray");
+    petsc_check(VecGetArray(x, &px), "VecGetArray");
+    for (auto i = begin; i < end; ++i)
+      {
+        pb[i - begin] = rhs[i];
+        px[i - begin] = guess.size() == n ? guess[i] : 0.0;
+      }
+    petsc_check(VecRestoreArray(b, &pb), "VecRestoreArray");
+    petsc_check(VecRestoreArray(x, &px), "VecRestoreArray");
+    petsc_check(KSPSolve(ksp, b, x), "KSPSolve");
+    KSPConvergedReason reason;
+    petsc_check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
+    if (reason < 0)
+      throw std::runtime_error("the PETSc Laplace solve did not converge (KSPConvergedReason " + std::to_string(reason) + ")");
+    PetscInt its = 0;
+    petsc_check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
+    const PetscScalar *cx;
+    petsc_check(VecGetArrayRead(x, &cx), "VecGetArrayRead");
+    const int r = mpi_rank();
+    MPI_Allgatherv(cx, counts[r], MPI_DOUBLE, gathered.data(), counts.data(), displacements.data(), MPI_DOUBLE, comm);
+    petsc_check(VecRestoreArrayRead(x, &cx), "VecRestoreArrayRead");
+    solution.reinit(n);
+    for (types::global_dof_index i = 0; i < n; ++i) solution[i] = gathered[i];
+    return iterative ? static_cast<int>(its) : 0;
+  }
+};
+
+LaplaceSolver::~LaplaceSolver() = default;
+
+LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
+                             LinearSolverType solver)
   : mesh_(mesh), n_q_(quadrature_points), refactorization_interval_(std::max(1u, refactorization_interval))
 {
   DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
@@ -60,6 +237,13 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
   Ac_.reinit(sparsity_);
   is_surface_.assign(mesh.dof_handler().n_dofs(), false);
   for (auto d : mesh.surface_dofs()) is_surface_[d] = true;
+  if (solver != LinearSolverType::umfpack)
+    {
+      ensure_parallel_environment();
+      petsc_ = std::make_unique<Petsc>(sparsity_, solver, refactorization_interval_);
+    }
+  else if (mpi_size() > 1)
+    throw std::invalid_argument("UMFPACK is serial: with mpirun choose FNPT/Mesh/Linear solver = mumps or amg");
   colours_ = GraphColoring::make_graph_coloring(
     mesh.dof_handler().begin_active(), CellIterator(mesh.dof_handler().end()),
     std::function<std::vector<types::global_dof_index>(const CellIterator &)>([](const CellIterator &cell) {
@@ -121,13 +305,24 @@ void LaplaceSolver::assemble_and_factorize()
   timings_.assembly += seconds_since(t0);
 
   if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
-  else factorization_current_ = false;
+  else
+    {
+      factorization_current_ = false;
+      if (petsc_)
+        {
+          // The current matrix for CG, the preconditioner of an earlier one.
+          const auto t1 = std::chrono::steady_clock::now();
+          petsc_->load(Ac_, false);
+          timings_.assembly += seconds_since(t1);
+        }
+    }
 }
 
 void LaplaceSolver::factorize() const
 {
   const auto t0 = std::chrono::steady_clock::now();
-  umfpack_.initialize(Ac_);
+  if (petsc_) petsc_->load(Ac_, true);
+  else umfpack_.initialize(Ac_);
   timings_.factorization += seconds_since(t0);
   ++timings_.factorizations;
   factorized_ = factorization_current_ = true;
@@ -178,7 +373,33 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
   A_.vmult(rhs, lift);
   rhs.sadd(-1.0, 1.0, f); // rhs = f - A g
   for (auto d : surf) rhs[d] = 0;
-  if (factorization_current_)
+  if (petsc_)
+    {
+      // PETSc: MUMPS (direct, or CG preconditioned by an earlier factorisation) or CG + AMG,
+      // warm-started from the previous solution's interior part.
+      Vector<double> guess;
+      if (rhs.l2_norm() == 0)
+        {
+          phi.reinit(n_dofs()); // exact: no Neumann load and phi~ = 0
+          phi += lift;
+          timings_.solve += seconds_since(t0);
+          ++timings_.solves;
+          return;
+        }
+      if (phi.size() == n_dofs())
+        {
+          guess = phi;
+          guess -= lift;
+          for (auto d : surf) guess[d] = 0;
+        }
+      const int its = petsc_->solve(rhs, guess, phi);
+      if (its > 0)
+        {
+          ++timings_.cg_solves;
+          timings_.cg_iterations += its;
+        }
+    }
+  else if (factorization_current_)
     {
       umfpack_.solve(rhs);
       phi = rhs;

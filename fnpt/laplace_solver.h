@@ -22,6 +22,7 @@
 #include <deal.II/lac/sparsity_pattern.h>
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace hyflume::fnpt {
@@ -38,7 +39,10 @@ class LaplaceSolver
 public:
   /// `quadrature_points`: Gauss points per direction (p + 2 over-integrates the curved cells).
   /// `refactorization_interval` N: factorise Ac at every N-th assembly only (1: every one).
-  LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval = 1);
+  /// `solver`: UMFPACK, or PETSc (MUMPS or CG + BoomerAMG) on the rows of this MPI rank.
+  LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval = 1,
+                LinearSolverType solver = LinearSolverType::umfpack);
+  ~LaplaceSolver();
 
   /// Assembles A on the mesh's current mapping and factorises Ac (or, between
   /// refactorisations, keeps the last factorisation as the preconditioner of CG).
@@ -80,6 +84,9 @@ private:
   mutable bool factorized_ = false;
   mutable SolverTimings timings_;
   void factorize() const;
+  // PETSc backend (laplace_solver.cc): distributed copy of Ac, its KSP, the MPI layout.
+  struct Petsc;
+  std::unique_ptr<Petsc> petsc_;
 };
 
 } // namespace hyflume::fnpt

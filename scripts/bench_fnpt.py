@@ -17,7 +17,8 @@ Timing is only meaningful on a quiet machine: the script records the load averag
 after each run and refuses to start above --max-load unless --force.
 
 usage: /usr/bin/python3 scripts/bench_fnpt.py [--hyflume build/app/hyflume] [--lengths 10,20,50,100] [--intervals 1,8]
-       [--periods 5] [--out runs/bench_fnpt/bench.json] [--force]
+       [--periods 5] [--steps-per-period 50] [--threads 1] [--solver umfpack|mumps|amg] [--ranks 1]
+       [--out runs/bench_fnpt/bench.json] [--force]
 """
 import argparse
 import json
@@ -43,15 +44,17 @@ def wavenumber(omega, d):
 LAMBDA = 2 * math.pi / wavenumber(OMEGA, D)
 
 
-def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50, threads=1):
+def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50, threads=1, solver="umfpack", ranks=1):
     length = (n_lambda + 2) * LAMBDA
     cells = int(round((n_lambda + 2) * ppw / 2))  # Q2: two surface nodes per cell
     sets = [f"Geometry/Length={length}", f"FNPT/Mesh/Cells along x={cells}", f"FNPT/Mesh/Cells along z={nz}",
             f"Absorption/Damping zone/Length={2 * LAMBDA}", f"Time/End time={periods * T}",
             "Time/Snapshot interval=0", "Time/Probe interval=0.02", f"FNPT/Time stepping/Steps per period={steps_per_period}",
             "Probes/Gauges=x3h: 3; x12: 12", "Probes/Pressure=", "Probes/Velocity=", "Case/Name=bench_fnpt",
-            f"FNPT/Mesh/Refactorisation interval={interval}"]
+            f"FNPT/Mesh/Refactorisation interval={interval}", f"FNPT/Mesh/Linear solver={solver}"]
     cmd = [hyflume, "run", CASE, "--out", out, "--threads", str(threads)] + sum([["--set", s] for s in sets], [])
+    if ranks > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
     load0 = os.getloadavg()[0]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
     load1 = os.getloadavg()[0]
@@ -61,7 +64,8 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
     per = lambda s: s / sim * T  # seconds per simulated period
     tm = js["timings"]
     rest = js["wall_seconds"] - tm["assembly"] - tm["factorization"] - tm["solve"]
-    return {"wavelengths": n_lambda, "threads": threads, "refactorisation_interval": interval, "steps_per_period": steps_per_period,
+    return {"wavelengths": n_lambda, "threads": threads, "solver": solver, "mpi_ranks": ranks,
+            "refactorisation_interval": interval, "steps_per_period": steps_per_period,
             "cg_iterations_per_solve": tm.get("cg_iterations", 0) / max(1, tm.get("cg_solves", 0)), "length_m": length, "cells_x": cells, "cells_z": nz, "dofs": js["dofs"],
             "steps": js["steps"], "wall_seconds": js["wall_seconds"],
             "seconds_per_period": per(js["wall_seconds"]), "assembly_per_period": per(tm["assembly"]),
@@ -85,20 +89,22 @@ def main():
                          "preconditioned by the last factorisation in between")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "bench_fnpt", "bench.json"))
     ap.add_argument("--max-load", type=float, default=0.6)
-    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=1, help="threads per process (assembly, vector operations)")
+    ap.add_argument("--solver", default="umfpack", choices=["umfpack", "mumps", "amg"], help="FNPT/Mesh/Linear solver")
+    ap.add_argument("--ranks", type=int, default=1, help="MPI ranks (mpirun -np; mumps or amg)")
     ap.add_argument("--force", action="store_true")
     a = ap.parse_args()
     load = os.getloadavg()[0]
     if load > a.max_load and not a.force:
         raise SystemExit(f"load average {load:.2f}: something else is running; refusing to time (--force)")
     res = {"machine": os.uname().nodename, "cpus": os.cpu_count(), "period": T, "wavelength": LAMBDA,
-           "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": a.threads,
+           "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": a.threads, "solver": a.solver, "mpi_ranks": a.ranks,
            "load_at_start": load, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         for interval in [int(v) for v in a.intervals.split(",")]:
             for n in [int(v) for v in a.lengths.split(",")]:
                 r = run(a.hyflume, os.path.join(tmp, f"l{n}_i{interval}"), n, a.periods, a.ppw, a.nz, interval,
-                        a.steps_per_period, a.threads)
+                        a.steps_per_period, a.threads, a.solver, a.ranks)
                 print(json.dumps(r))
                 res["runs"].append(r)
     runs = res["runs"]

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 build_dir="${1:-build}"
 
 packages=(build-essential cmake ccache pkg-config
-          libdeal.ii-dev libeigen3-dev libsuitesparse-dev petsc-dev libhdf5-dev libhdf5-openmpi-dev
+          libdeal.ii-dev libeigen3-dev libsuitesparse-dev petsc-dev libhdf5-dev libhdf5-openmpi-dev openmpi-bin
           libcli11-dev nlohmann-json3-dev libpugixml-dev libcsv-dev libgtest-dev libgmock-dev
           python3-numpy python3-matplotlib python3-h5py)
 missing=()

@@ -19,3 +19,10 @@ add_test(NAME fnpt.breaking_stops_on_the_slope
                  --set "FNPT/Mesh/Cells along x=100" --set "FNPT/Time stepping/Time step=0.01"
                  --set "FNPT/Time stepping/Filter interval=10")
 set_tests_properties(fnpt.breaking_stops_on_the_slope PROPERTIES LABELS "fnpt" TIMEOUT 60)
+
+# MPI (issue 4): two ranks with the PETSc solvers (MUMPS, BoomerAMG) reproduce the serial UMFPACK
+# gauges to 1e-8 on the regular-wave flume at coarse size.
+add_test(NAME fnpt.mpi_two_ranks_reproduce_serial_gauges
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_matches_serial.sh $<TARGET_FILE:hyflume>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../../cases/fnpt_flume_regular.prm)
+set_tests_properties(fnpt.mpi_two_ranks_reproduce_serial_gauges PROPERTIES LABELS "fnpt" TIMEOUT 120 PROCESSORS 2)
