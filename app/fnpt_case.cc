@@ -66,8 +66,10 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "factorisation solves with the current matrix to 1e-12 (falls back to a fresh factorisation if CG "
           "stalls). 1: factorise every stage. With mumps or amg: rebuild the factorisation or the AMG hierarchy "
           "every N stages, CG on the current matrix in between.");
-  declare(prm, "Linear solver", "umfpack", Patterns::Selection("umfpack|mumps|amg"), "-",
-          "umfpack: sparse direct (UMFPACK through deal.II), serial; mumps: sparse direct Cholesky (MUMPS through "
+  declare(prm, "Linear solver", "cholmod", Patterns::Selection("cholmod|umfpack|mumps|amg"), "-",
+          "cholmod: supernodal sparse Cholesky (SuiteSparse CHOLMOD; ordering and symbolic analysis once, "
+          "numeric factorisation per geometry), serial, the fastest measured (docs/performance.md); umfpack: "
+          "sparse LU (UMFPACK through deal.II), serial; mumps: sparse direct Cholesky (MUMPS through "
           "PETSc); amg: CG to 1e-12 with hypre BoomerAMG (PETSc). mumps and amg distribute the matrix rows over "
           "the ranks of mpirun -np N (the mesh and the free surface are replicated; rank 0 writes the output).");
   prm.leave_subsection();
@@ -232,7 +234,10 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   c.refactorization_interval = prm.get_integer("Refactorisation interval");
   {
     const std::string ls = prm.get("Linear solver");
-    c.linear_solver = ls == "mumps" ? LinearSolverType::mumps : ls == "amg" ? LinearSolverType::amg : LinearSolverType::umfpack;
+    c.linear_solver = ls == "mumps"     ? LinearSolverType::mumps
+                      : ls == "amg"     ? LinearSolverType::amg
+                      : ls == "umfpack" ? LinearSolverType::umfpack
+                                        : LinearSolverType::cholmod;
   }
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");

@@ -93,8 +93,9 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
 
   // Under mpirun the serial UMFPACK cannot run (OpenMPI and MPICH/PMI set these).
   for (const char *v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char *n = std::getenv(v); n && std::atoi(n) > 1 && cfg.linear_solver == fnpt::LinearSolverType::umfpack)
-      throw InputError("case file '" + cf.path() + "': entry 'FNPT/Mesh/Linear solver' is umfpack (serial) in a run on " +
+    if (const char *n = std::getenv(v); n && std::atoi(n) > 1 &&
+        (cfg.linear_solver == fnpt::LinearSolverType::umfpack || cfg.linear_solver == fnpt::LinearSolverType::cholmod))
+      throw InputError("case file '" + cf.path() + "': entry 'FNPT/Mesh/Linear solver' is a serial solver in a run on " +
                        std::string(n) + " MPI ranks; allowed with mpirun: mumps or amg");
 
   // Set-up first: a refused set-up leaves no output folder behind.

@@ -20,3 +20,6 @@ hyflume_use_dealii(hyflume_fnpt)
 # initialisation needed).
 target_include_directories(hyflume_fnpt PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(hyflume_fnpt PUBLIC hyflume_waves PRIVATE ${HDF5_C_LIBRARIES})
+# CHOLMOD (SuiteSparse, libsuitesparse-dev): the default direct solver of the Laplace problems.
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+target_link_libraries(hyflume_fnpt PRIVATE ${CHOLMOD_LIBRARY})

@@ -142,7 +142,7 @@ struct MonitorConfig
   bool stop_on_breaking = true;
 };
 
-enum class LinearSolverType { umfpack, mumps, amg };
+enum class LinearSolverType { cholmod, umfpack, mumps, amg };
 
 struct FnptConfig
 {
@@ -168,11 +168,12 @@ struct FnptConfig
   // current matrix preconditioned by the last factorisation (the geometry changes little over a
   // few RK stages, so a few CG iterations reach 1e-12). 1: a fresh factorisation every stage.
   unsigned int refactorization_interval = 1;
-  // Linear solver of the Laplace problems: UMFPACK (serial, deal.II); MUMPS (PETSc, direct,
+  // Linear solver of the Laplace problems: CHOLMOD (supernodal Cholesky, serial, symbolic analysis
+  // once: the sparsity pattern never changes); UMFPACK (LU, serial, deal.II); MUMPS (PETSc, direct,
   // MPI-parallel); CG with hypre BoomerAMG (PETSc, MPI-parallel). With MUMPS or AMG the rows of
   // the matrix are distributed over the MPI ranks (mpirun); the mesh, the assembly and the free
   // surface are replicated on every rank (a 2D strip: a few 10^4 dofs).
-  LinearSolverType linear_solver = LinearSolverType::umfpack;
+  LinearSolverType linear_solver = LinearSolverType::cholmod;
   // Nonlinear terms of the dynamic condition: true = Galerkin (L2 projection with 2p + 1 Gauss
   // points per surface element, like the kinematic condition); false = collocation at the
   // nodes (design notes §2.3), which lets a 2dx mode grow in steep progressive waves.

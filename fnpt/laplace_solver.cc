@@ -18,6 +18,7 @@
 #include <deal.II/lac/solver_control.h>
 
 #include <petscksp.h>
+#include <suitesparse/cholmod.h>
 
 #include <algorithm>
 #include <atomic>
@@ -224,6 +225,107 @@ struct LaplaceSolver::Petsc
   }
 };
 
+// ---------------------------------------------------------------------------------------------
+// CHOLMOD backend: Ac is symmetric positive definite (identity on the Dirichlet rows and
+// columns) with a sparsity pattern fixed for the whole run, so the fill-reducing ordering and the
+// symbolic factorisation are done once (cholmod_analyze) and every refactorisation is numeric only
+// (cholmod_factorize), supernodal Cholesky (Chen, Davis, Hager & Rajamanickam 2008). The lower
+// triangle is stored in compressed columns: column r of it is row r of the CSR matrix, columns >= r.
+
+struct LaplaceSolver::Cholmod
+{
+  cholmod_common common;
+  cholmod_sparse *A = nullptr;
+  cholmod_factor *L = nullptr;
+  cholmod_dense *B = nullptr, *X = nullptr, *Y = nullptr, *E = nullptr;
+  std::vector<std::size_t> slot; // CSC position of each kept CSR entry, in CSR iteration order
+  std::size_t n = 0;
+
+  explicit Cholmod(const SparsityPattern &pattern)
+  {
+    cholmod_start(&common);
+    n = pattern.n_rows();
+    // Columns of the lower triangle, rows sorted.
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> cols(n); // (row, CSR order index)
+    std::size_t k = 0, kept = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      for (auto it = pattern.begin(r); it != pattern.end(r); ++it)
+        if (it->column() >= r) cols[r].push_back({it->column(), k++}), ++kept;
+    A = cholmod_allocate_sparse(n, n, kept, /*sorted*/ 1, /*packed*/ 1, /*stype lower*/ -1, CHOLMOD_REAL, &common);
+    if (!A) throw std::runtime_error("CHOLMOD: cannot allocate the matrix");
+    auto *Ap = static_cast<int *>(A->p);
+    auto *Ai = static_cast<int *>(A->i);
+    slot.resize(kept);
+    std::size_t pos = 0;
+    for (std::size_t c = 0; c < n; ++c)
+      {
+        Ap[c] = static_cast<int>(pos);
+        std::sort(cols[c].begin(), cols[c].end());
+        for (const auto &[row, order] : cols[c])
+          {
+            Ai[pos] = static_cast<int>(row);
+            slot[order] = pos++;
+          }
+      }
+    Ap[n] = static_cast<int>(pos);
+    common.supernodal = CHOLMOD_AUTO;
+    L = cholmod_analyze(A, &common);
+    if (!L || common.status < CHOLMOD_OK) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+    B = cholmod_zeros(n, 1, CHOLMOD_REAL, &common);
+  }
+  ~Cholmod()
+  {
+    cholmod_free_dense(&B, &common);
+    cholmod_free_dense(&X, &common);
+    cholmod_free_dense(&Y, &common);
+    cholmod_free_dense(&E, &common);
+    cholmod_free_factor(&L, &common);
+    cholmod_free_sparse(&A, &common);
+    cholmod_finish(&common);
+  }
+  void factorize(const SparseMatrix<double> &Ac)
+  {
+    auto *Ax = static_cast<double *>(A->x);
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      for (auto it = Ac.begin(r); it != Ac.end(r); ++it)
+        if (it->column() >= r) Ax[slot[k++]] = it->value();
+    cholmod_factorize(A, L, &common);
+    if (common.status != CHOLMOD_OK)
+      throw std::runtime_error(common.status == CHOLMOD_NOT_POSDEF
+                                 ? "CHOLMOD: the Laplace matrix is not positive definite (folded mesh?)"
+                                 : "CHOLMOD: numeric factorisation failed (status " + std::to_string(common.status) + ")");
+  }
+  void solve(Vector<double> &x)
+  {
+    auto *b = static_cast<double *>(B->x);
+    for (std::size_t i = 0; i < n; ++i) b[i] = x[i];
+    if (!cholmod_solve2(CHOLMOD_A, L, B, nullptr, &X, nullptr, &Y, &E, &common))
+      throw std::runtime_error("CHOLMOD: solve failed");
+    const auto *xs = static_cast<const double *>(X->x);
+    for (std::size_t i = 0; i < n; ++i) x[i] = xs[i];
+  }
+};
+
+namespace {
+/// The current CHOLMOD or UMFPACK factorisation as a preconditioner for deal.II's SolverCG.
+struct DirectPreconditioner
+{
+  std::function<void(Vector<double> &)> apply;
+  void vmult(Vector<double> &dst, const Vector<double> &src) const
+  {
+    dst = src;
+    apply(dst);
+  }
+};
+} // namespace
+
+void LaplaceSolver::direct_solve(Vector<double> &x) const
+{
+  if (cholmod_) cholmod_->solve(x);
+  else umfpack_.solve(x);
+}
+
 LaplaceSolver::~LaplaceSolver() = default;
 
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
@@ -237,13 +339,15 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
   Ac_.reinit(sparsity_);
   is_surface_.assign(mesh.dof_handler().n_dofs(), false);
   for (auto d : mesh.surface_dofs()) is_surface_[d] = true;
-  if (solver != LinearSolverType::umfpack)
+  if (solver == LinearSolverType::mumps || solver == LinearSolverType::amg)
     {
       ensure_parallel_environment();
       petsc_ = std::make_unique<Petsc>(sparsity_, solver, refactorization_interval_);
     }
   else if (mpi_size() > 1)
-    throw std::invalid_argument("UMFPACK is serial: with mpirun choose FNPT/Mesh/Linear solver = mumps or amg");
+    throw std::invalid_argument("CHOLMOD and UMFPACK are serial: with mpirun choose FNPT/Mesh/Linear solver = mumps or amg");
+  else if (solver == LinearSolverType::cholmod)
+    cholmod_ = std::make_unique<Cholmod>(sparsity_);
   colours_ = GraphColoring::make_graph_coloring(
     mesh.dof_handler().begin_active(), CellIterator(mesh.dof_handler().end()),
     std::function<std::vector<types::global_dof_index>(const CellIterator &)>([](const CellIterator &cell) {
@@ -322,6 +426,7 @@ void LaplaceSolver::factorize() const
 {
   const auto t0 = std::chrono::steady_clock::now();
   if (petsc_) petsc_->load(Ac_, true);
+  else if (cholmod_) cholmod_->factorize(Ac_);
   else umfpack_.initialize(Ac_);
   timings_.factorization += seconds_since(t0);
   ++timings_.factorizations;
@@ -401,7 +506,7 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
     }
   else if (factorization_current_)
     {
-      umfpack_.solve(rhs);
+      direct_solve(rhs);
       phi = rhs;
     }
   else if (rhs.l2_norm() == 0)
@@ -424,7 +529,8 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
       SolverCG<Vector<double>> cg(control);
       try
         {
-          cg.solve(Ac_, x, rhs, umfpack_);
+          const DirectPreconditioner preconditioner{[this](Vector<double> &v) { direct_solve(v); }};
+          cg.solve(Ac_, x, rhs, preconditioner);
           phi = x;
           ++timings_.cg_solves;
           timings_.cg_iterations += control.last_step();
@@ -436,7 +542,7 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
           factorize();
           t0 = std::chrono::steady_clock::now();
           phi = rhs;
-          umfpack_.solve(phi);
+          direct_solve(phi);
         }
     }
   phi += lift;

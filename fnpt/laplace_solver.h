@@ -39,9 +39,10 @@ class LaplaceSolver
 public:
   /// `quadrature_points`: Gauss points per direction (p + 2 over-integrates the curved cells).
   /// `refactorization_interval` N: factorise Ac at every N-th assembly only (1: every one).
-  /// `solver`: UMFPACK, or PETSc (MUMPS or CG + BoomerAMG) on the rows of this MPI rank.
+  /// `solver`: CHOLMOD or UMFPACK (serial), or PETSc (MUMPS or CG + BoomerAMG) on the rows of
+  /// this MPI rank.
   LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval = 1,
-                LinearSolverType solver = LinearSolverType::umfpack);
+                LinearSolverType solver = LinearSolverType::cholmod);
   ~LaplaceSolver();
 
   /// Assembles A on the mesh's current mapping and factorises Ac (or, between
@@ -87,6 +88,12 @@ private:
   // PETSc backend (laplace_solver.cc): distributed copy of Ac, its KSP, the MPI layout.
   struct Petsc;
   std::unique_ptr<Petsc> petsc_;
+  // CHOLMOD backend (laplace_solver.cc): Ac in compressed columns, its symbolic analysis (once)
+  // and numeric factor.
+  struct Cholmod;
+  std::unique_ptr<Cholmod> cholmod_;
+  /// x <- Ac^-1 x with the current factorisation (CHOLMOD or UMFPACK).
+  void direct_solve(dealii::Vector<double> &x) const;
 };
 
 } // namespace hyflume::fnpt

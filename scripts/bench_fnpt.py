@@ -7,10 +7,12 @@ Q2 with 16 surface nodes per wavelength and 4 sigma layers, RK4 at T/50, on --th
 
 For each length it runs --periods periods (default 5) and reports, from run.json (the solver's own
 timers): wall seconds per simulated period, split into assembly (matrix and Neumann load),
-factorisation (UMFPACK, once per RK stage), solves (back-substitutions) and the rest (surface
-operators, monitor, probes, output); the dofs; and the fitted exponent of cost against length.
-Each length runs with FNPT/Mesh/Refactorisation interval 1 (UMFPACK factorisation at every RK
-stage) and 8 (factorisation every 8th stage, CG preconditioned by it in between).
+factorisation (or AMG set-up; once per RK stage at interval 1), solves (back-substitutions, CG) and
+the rest (surface operators, monitor, probes, output); the dofs; and the fitted exponent of cost
+against length. Each length runs with the FNPT/Mesh/Refactorisation intervals of --intervals (1: a
+factorisation at every RK stage; N: every N-th stage, CG preconditioned by it in between) and the
+FNPT/Mesh/Linear solver of --solver (cholmod, umfpack, mumps, amg; mumps and amg on --ranks MPI
+ranks).
 Real-time target (issue 4): the 100-wavelength flume at least as fast as real time, i.e.
 wall seconds per period <= T.
 Timing is only meaningful on a quiet machine: the script records the load average before and
@@ -90,7 +92,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "bench_fnpt", "bench.json"))
     ap.add_argument("--max-load", type=float, default=0.6)
     ap.add_argument("--threads", type=int, default=1, help="threads per process (assembly, vector operations)")
-    ap.add_argument("--solver", default="umfpack", choices=["umfpack", "mumps", "amg"], help="FNPT/Mesh/Linear solver")
+    ap.add_argument("--solver", default="cholmod", choices=["cholmod", "umfpack", "mumps", "amg"], help="FNPT/Mesh/Linear solver")
     ap.add_argument("--ranks", type=int, default=1, help="MPI ranks (mpirun -np; mumps or amg)")
     ap.add_argument("--force", action="store_true")
     a = ap.parse_args()

@@ -1,6 +1,6 @@
 #!/bin/bash
 # ctest fnpt.mpi_two_ranks_reproduce_serial_gauges: the regular-wave flume (cases/fnpt_flume_regular.prm
-# at coarse size, 8 s) run serially with UMFPACK and on two MPI ranks with the PETSc solvers
+# at coarse size, 8 s) run serially with CHOLMOD (the default) and on two MPI ranks with the PETSc solvers
 # (MUMPS Cholesky; CG + BoomerAMG to 1e-12): every gauge, pressure and velocity probe must agree
 # with the serial run to 1e-8 of the largest elevation (issue 4). The ranks other than 0 must leave
 # no output behind.

@@ -116,3 +116,38 @@ TEST(FnptStandingWave, StaleFactorisationGivesTheSameWave)
   EXPECT_LE(ts.factorizations * 6, tf.factorizations);
   EXPECT_GT(ts.cg_solves, 0u);
 }
+
+// The serial direct solvers agree: CHOLMOD (supernodal Cholesky, the default) and UMFPACK (LU) give
+// the same standing wave to round-off over 60 steps, with a fresh factorisation every stage and with
+// the stale-factorisation CG.
+TEST(FnptStandingWave, CholmodAndUmfpackGiveTheSameWave)
+{
+  for (unsigned interval : {1u, 8u})
+    {
+      auto make = [interval](LinearSolverType solver) {
+        FnptConfig c;
+        c.length = 1.0;
+        c.depth = 1.0;
+        c.cells_x = 16;
+        c.cells_z = 8;
+        c.time_step = 1.13391748 / 40;
+        c.refactorization_interval = interval;
+        c.linear_solver = solver;
+        c.initial_elevation = [](double x) { return 0.05 * std::cos(M_PI * x); };
+        return c;
+      };
+      NumericalWaveTank chol(make(LinearSolverType::cholmod)), lu(make(LinearSolverType::umfpack));
+      for (int s = 0; s < 60; ++s)
+        {
+          chol.step();
+          lu.step();
+        }
+      double diff = 0, scale = 0;
+      for (std::size_t j = 0; j < chol.n_surface_nodes(); ++j)
+        {
+          diff = std::max(diff, std::abs(chol.eta()[j] - lu.eta()[j]) + std::abs(chol.surface_potential()[j] - lu.surface_potential()[j]));
+          scale = std::max(scale, std::abs(lu.eta()[j]));
+        }
+      EXPECT_LT(diff / scale, 1e-11) << "refactorisation interval " << interval;
+    }
+}
