@@ -73,6 +73,36 @@ std::function<double(double)> formula(const std::string &file, const std::string
   return [f](double a) { return f->value(dealii::Point<1>(a)); };
 }
 
+
+void declare_wave_theory_entries(dealii::ParameterHandler &prm)
+{
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+  declare(prm, "Order", "1", Integer(1, 2), "-",
+          "regular: 1 linear generation; 2 with the second-order correction that cancels the free second "
+          "harmonic (Second-order theory). Give order 2 a Ramp time: its cos(2 omega t) part would "
+          "otherwise start with a jump.");
+  declare(prm, "Solitary theory", "third-order", Selection("first-order|third-order"), "-",
+          "solitary: surface profile the Goring paddle follows: first-order: Boussinesq/KdV sech^2 with c = "
+          "sqrt(g (d + H)) (Goring 1978, seed eqs. 4.5-4.6); third-order: Grimshaw (1971) / Fenton (1972) profile "
+          "and celerity, a closer solitary wave of the Euler equations (less tail, steadier crest).");
+  declare(prm, "Second-order theory", "full", Selection("full|long-wave"), "-",
+          "order 2: full: Schaffer (1996) second-order theory with the evanescent modes of both orders; "
+          "long-wave: Madsen (1971) depth-integrated correction, exact only as kh -> 0 (at kh = 0.68 it leaves "
+          "a free second harmonic of 12 % of the bound one, docs/validation/fnpt_second_order).");
+}
+
+WaveTheoryEntries read_wave_theory_entries(dealii::ParameterHandler &prm)
+{
+  WaveTheoryEntries e;
+  e.order = static_cast<int>(prm.get_integer("Order"));
+  e.second_order = prm.get("Second-order theory") == "long-wave" ? waves::SecondOrderTheory::long_wave
+                                                                 : waves::SecondOrderTheory::full;
+  e.solitary = prm.get("Solitary theory") == "first-order" ? waves::SolitaryTheory::first_order
+                                                           : waves::SolitaryTheory::third_order;
+  return e;
+}
+
 } // namespace internal
 
 namespace {

@@ -116,18 +116,7 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "paddle for Wave height; formula: Motion X(t).");
   declare(prm, "Wave height", "0.1", Patterns::Double(0), "m", "regular and solitary: target height H.");
   declare(prm, "Wave period", "2", Patterns::Double(0), "s", "regular: period T.");
-  declare(prm, "Order", "1", Patterns::Integer(1, 2), "-",
-          "regular: 1 linear generation; 2 with the second-order correction that cancels the free second "
-          "harmonic (Second-order theory). Give order 2 a Ramp time: its cos(2 omega t) part would "
-          "otherwise start with a jump.");
-  declare(prm, "Solitary theory", "third-order", Patterns::Selection("first-order|third-order"), "-",
-          "solitary: surface profile the Goring paddle follows: first-order: Boussinesq/KdV sech^2 with c = "
-          "sqrt(g (d + H)) (Goring 1978, seed eqs. 4.5-4.6); third-order: Grimshaw (1971) / Fenton (1972) profile "
-          "and celerity, a closer solitary wave of the Euler equations (less tail, steadier crest).");
-  declare(prm, "Second-order theory", "full", Patterns::Selection("full|long-wave"), "-",
-          "order 2: full: Schaffer (1996) second-order theory with the evanescent modes of both orders; "
-          "long-wave: Madsen (1971) depth-integrated correction, exact only as kh -> 0 (at kh = 0.68 it leaves "
-          "a free second harmonic of 12 % of the bound one, docs/validation/fnpt_second_order).");
+  declare_wave_theory_entries(prm);
   declare(prm, "Stroke", "0.2", Patterns::Double(0), "m", "sinusoidal: full stroke S (twice the amplitude).");
   declare(prm, "Angular frequency", "3.13", Patterns::Double(0), "rad/s", "sinusoidal: omega.");
   declare(prm, "Ramp time", "0", Patterns::Double(0), "s",
@@ -273,9 +262,10 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                                       : PaddleSignal::formula;
     wm.height = prm.get_double("Wave height");
     wm.period = prm.get_double("Wave period");
-    wm.order = prm.get_integer("Order");
-    wm.second_order_long_wave = prm.get("Second-order theory") == "long-wave";
-    wm.solitary_third_order = prm.get("Solitary theory") == "third-order";
+    const WaveTheoryEntries theory = read_wave_theory_entries(prm);
+    wm.order = theory.order;
+    wm.second_order_long_wave = theory.second_order == waves::SecondOrderTheory::long_wave;
+    wm.solitary_third_order = theory.solitary == waves::SolitaryTheory::third_order;
     wm.stroke = prm.get_double("Stroke");
     wm.omega = prm.get_double("Angular frequency");
     wm.ramp_time = prm.get_double("Ramp time");

@@ -4,6 +4,7 @@
 
 #include "app/case_file.h"
 #include "fnpt/config.h"
+#include "waves/wavemaker.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -38,6 +39,17 @@ std::vector<std::string> split(const std::string &s, char sep);
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
                                       const std::string &variable, const std::map<std::string, double> &constants,
                                       double probe_value);
+
+/// The entries of the Wavemaker section that both solvers share and that choose the wave theory:
+/// Order, Second-order theory, Solitary theory (declared and read in case_file.cc).
+void declare_wave_theory_entries(dealii::ParameterHandler &prm);
+struct WaveTheoryEntries
+{
+  int order = 1;
+  waves::SecondOrderTheory second_order = waves::SecondOrderTheory::full;
+  waves::SolitaryTheory solitary = waves::SolitaryTheory::third_order;
+};
+WaveTheoryEntries read_wave_theory_entries(dealii::ParameterHandler &prm);
 
 /// Declarations and reader of the SPH solver's sections (sph_case.cc).
 void declare_sph_parameters(dealii::ParameterHandler &prm);

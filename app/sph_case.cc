@@ -140,18 +140,7 @@ void declare_sph_parameters(ParameterHandler &prm)
           "eqs. 4.5-4.6); formula: X(t) from Formula; time_series: X(t) from a CSV file (t, X).");
   declare(prm, "Wave height", "0.1", Patterns::Double(0), "m", "H (regular, solitary) or Hm0 (irregular).");
   declare(prm, "Wave period", "2", Patterns::Double(0), "s", "T (regular) or peak period Tp (irregular).");
-  declare(prm, "Order", "1", Patterns::Integer(1, 2), "-",
-          "regular: 1 linear generation; 2 with the second-order correction that cancels the free second "
-          "harmonic (Second-order theory). Give order 2 a Ramp time: its cos(2 omega t) part would "
-          "otherwise start with a jump.");
-  declare(prm, "Solitary theory", "third-order", Patterns::Selection("first-order|third-order"), "-",
-          "solitary: surface profile the Goring paddle follows: first-order: Boussinesq/KdV sech^2 with c = "
-          "sqrt(g (d + H)) (Goring 1978, seed eqs. 4.5-4.6); third-order: Grimshaw (1971) / Fenton (1972) profile "
-          "and celerity, a closer solitary wave of the Euler equations (less tail, steadier crest).");
-  declare(prm, "Second-order theory", "full", Patterns::Selection("full|long-wave"), "-",
-          "order 2: full: Schaffer (1996) second-order theory with the evanescent modes of both orders; "
-          "long-wave: Madsen (1971) depth-integrated correction, exact only as kh -> 0 (at kh = 0.68 it leaves "
-          "a free second harmonic of 12 % of the bound one, docs/validation/fnpt_second_order).");
+  declare_wave_theory_entries(prm);
   declare(prm, "Stroke", "0.2", Patterns::Double(0), "m", "Sinusoidal signal: full stroke S.");
   declare(prm, "Angular frequency", "3.13", Patterns::Double(0), "rad/s", "Sinusoidal signal: omega.");
   declare(prm, "Ramp time", "0", Patterns::Double(0), "s", "Half-cosine ramp of the paddle signal.");
@@ -379,9 +368,9 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
           r.depth = depth;
           r.paddle = paddle;
           r.hinge_above_bed = wm.hinge_z;
-          r.order = prm.get_integer("Order");
-          r.second_order_theory = prm.get("Second-order theory") == "long-wave" ? waves::SecondOrderTheory::long_wave
-                                                                              : waves::SecondOrderTheory::full;
+          const WaveTheoryEntries theory = read_wave_theory_entries(prm);
+          r.order = theory.order;
+          r.second_order_theory = theory.second_order;
           r.ramp_time = ramp_time;
           r.gravity = c.gravity;
           if (!(r.period > 0)) refuse(file, "Wavemaker/Wave period", "is 0", "a positive period");
@@ -410,9 +399,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
           if (wm.type != sph::WavemakerType::piston)
             refuse(file, "Wavemaker/Signal", "is solitary for a flap", "solitary waves with a piston");
           motion = waves::make_goring_solitary_paddle(prm.get_double("Wave height"), depth, c.gravity,
-                                                      prm.get("Solitary theory") == "third-order"
-                                                        ? waves::SolitaryTheory::third_order
-                                                        : waves::SolitaryTheory::first_order);
+                                                      read_wave_theory_entries(prm).solitary);
         }
       else
         {

@@ -20,11 +20,9 @@ Writes figures, results.json and README.md into docs/validation/fnpt_second_orde
 Usage: /usr/bin/python3 scripts/validate_fnpt_second_order.py [--hyflume build/app/hyflume] [--reuse]
 """
 import argparse
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -32,6 +30,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import run_case, wavenumber  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_second_order.prm")
@@ -41,22 +42,8 @@ OMEGA = 2 * math.pi / T
 T0, T1 = 30.0, 50.0
 
 
-def wavenumber(omega, d):
-    k = omega * omega / G
-    for _ in range(100):
-        k -= (G * k * math.tanh(k * d) - omega * omega) / (G * math.tanh(k * d) + G * k * d / math.cosh(k * d) ** 2)
-    return k
-
-
 K1, K2 = wavenumber(OMEGA, D), wavenumber(2 * OMEGA, D)
 LB = 2 * math.pi / abs(2 * K1 - K2)
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
 
 
 def gauge_positions():
@@ -72,12 +59,7 @@ REUSE = False  # --reuse: analyse runs already in --work
 
 
 def run(hyflume, out, sets):
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    if not (REUSE and os.path.exists(os.path.join(out, "run.json"))):
-        print("$", " ".join(cmd))
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "run.json")) as f:
-        return json.load(f), read_csv(os.path.join(out, "probes.csv"))
+    return run_case(hyflume, CASE, out, sets, REUSE)
 
 
 def harmonics(t, y, period=T):

@@ -17,11 +17,9 @@ Writes figures, results.json and README.md into docs/validation/fnpt_solitary/.
 Usage: /usr/bin/python3 scripts/validate_fnpt_solitary.py [--hyflume build/app/hyflume] [--skip-fine]
 """
 import argparse
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -29,6 +27,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import run_case  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_solitary.prm")
@@ -45,23 +46,11 @@ R_SU_MIRIE = D * (2 * EPS + EPS ** 2 / 2 + 0.75 * EPS ** 3)
 GAUGES = {"g2": 2, "g5": 5, "g10": 10, "g15": 15, "g20": 20, "g25": 25, "g30": 30, "g35": 35}
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
-
-
 REUSE = False  # --reuse: analyse runs already in --work
 
 
 def run(hyflume, out, sets):
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    if not (REUSE and os.path.exists(os.path.join(out, "run.json"))):
-        print("$", " ".join(cmd))
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "run.json")) as f:
-        return json.load(f), read_csv(os.path.join(out, "probes.csv"))
+    return run_case(hyflume, CASE, out, sets, REUSE)
 
 
 def incident_crest(t, y, x):

@@ -66,6 +66,8 @@ RUNS = {
     "solitary_02": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.1"]),
     "solitary_03": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.15"]),
     "solitary_02_50": ("solitary_wall", ["Wavemaker/Wave height=0.1"]),  # depth/dp = 50
+    "solitary_01_50": ("solitary_wall", ["Wavemaker/Wave height=0.05"]),
+    "solitary_03_50": ("solitary_wall", ["Wavemaker/Wave height=0.15"]),
     # the same with Goring's first-order (sech^2) target instead of the third-order default
     "solitary_01_first": ("solitary_wall", ["SPH/Particle spacing=0.02", "Wavemaker/Wave height=0.05",
                                             "Wavemaker/Solitary theory=first-order"]),
@@ -557,7 +559,8 @@ def solitary(build, threads):
     d = 0.5
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     eps_list, R_list, eps_first, R_first = [], [], [], []
-    for name in ("solitary_01", "solitary_02", "solitary_03", "solitary_02_50",
+    eps_50, R_50 = [], []
+    for name in ("solitary_01", "solitary_02", "solitary_03", "solitary_01_50", "solitary_02_50", "solitary_03_50",
                  "solitary_01_first", "solitary_02_first", "solitary_03_first", "solitary_02_50_first"):
         out = run(build, name, threads)
         first = name.endswith("_first")
@@ -598,15 +601,17 @@ def solitary(build, threads):
                 R_first.append(R / d)
             continue
         ax[0].plot(t, p["G2"] - p["G2"][0], lw=0.8, label=f"G2, H/d = {et_label}")
-        if name != "solitary_02_50":
+        if "_50" not in name:
             eps_list.append(eps)
             R_list.append(R / d)
         else:
-            ax[1].plot([eps], [R / d], "bs", label="SPH, depth/dp = 50")
+            eps_50.append(eps)
+            R_50.append(R / d)
     e = np.linspace(0, 0.35, 50)
     ax[1].plot(e, 2 * e + e ** 2 / 2 + 0.75 * e ** 3, "k-", label="Su & Mirie (1980)")
     ax[1].plot(eps_list, R_list, "ro", label="SPH, depth/dp = 25 (third-order paddle)")
     ax[1].plot(eps_first, R_first, "gx", label="SPH, depth/dp = 25, first-order paddle")
+    ax[1].plot(eps_50, R_50, "bs", label="SPH, depth/dp = 50 (third-order paddle)")
     ax[1].set_xlabel("H/d (incident, measured)")
     ax[1].set_ylabel("R/d")
     ax[1].legend()
@@ -618,7 +623,7 @@ def solitary(build, threads):
     write_report("solitary_wall", "SPH solitary-wave run-up on a vertical wall (cases/solitary_wall.prm)",
                  "Goring piston paddle (seed eqs. 4.5-4.6) following the third-order (Grimshaw 1971) solitary "
                  "wave (the first-order sech^2 target for comparison), depth 0.5 m, wall at 14 m, depth/dp = 25 "
-                 "(and 50 at H/d = 0.2); gauges at "
+                 "and 50; gauges at "
                  "7 and 9 m; run-up = highest fluid particle within 2 dp of the wall, above its reading at "
                  "rest.", rows,
                  "Figure: `runup.png`.", res)

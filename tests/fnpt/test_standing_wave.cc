@@ -82,20 +82,27 @@ TEST(FnptStandingWave, LinearPeriodMatchesLinearTheory)
 // evolution as a fresh factorisation at every stage, here for a steep standing wave (kA = 0.16)
 // whose geometry changes by 5 % of the depth over a period; and it must need far fewer
 // factorisations.
+namespace {
+/// The first mode of a 1 m tank, 1 m deep, amplitude 0.05 m, T/40 steps, with the given Laplace
+/// solver and refactorisation interval.
+FnptConfig first_mode_tank(unsigned interval, LinearSolverType solver = LinearSolverType::cholmod)
+{
+  FnptConfig c;
+  c.length = 1.0;
+  c.depth = 1.0;
+  c.cells_x = 16;
+  c.cells_z = 8;
+  c.time_step = 1.13391748 / 40;
+  c.refactorization_interval = interval;
+  c.linear_solver = solver;
+  c.initial_elevation = [](double x) { return 0.05 * std::cos(M_PI * x); };
+  return c;
+}
+} // namespace
+
 TEST(FnptStandingWave, StaleFactorisationGivesTheSameWave)
 {
-  auto make = [](unsigned interval) {
-    FnptConfig c;
-    c.length = 1.0;
-    c.depth = 1.0;
-    c.cells_x = 16;
-    c.cells_z = 8;
-    c.time_step = 1.13391748 / 40;
-    c.refactorization_interval = interval;
-    c.initial_elevation = [](double x) { return 0.05 * std::cos(M_PI * x); };
-    return c;
-  };
-  NumericalWaveTank fresh(make(1)), stale(make(8));
+  NumericalWaveTank fresh(first_mode_tank(1)), stale(first_mode_tank(8));
   for (int s = 0; s < 60; ++s)
     {
       fresh.step();
@@ -124,19 +131,8 @@ TEST(FnptStandingWave, CholmodAndUmfpackGiveTheSameWave)
 {
   for (unsigned interval : {1u, 8u})
     {
-      auto make = [interval](LinearSolverType solver) {
-        FnptConfig c;
-        c.length = 1.0;
-        c.depth = 1.0;
-        c.cells_x = 16;
-        c.cells_z = 8;
-        c.time_step = 1.13391748 / 40;
-        c.refactorization_interval = interval;
-        c.linear_solver = solver;
-        c.initial_elevation = [](double x) { return 0.05 * std::cos(M_PI * x); };
-        return c;
-      };
-      NumericalWaveTank chol(make(LinearSolverType::cholmod)), lu(make(LinearSolverType::umfpack));
+      NumericalWaveTank chol(first_mode_tank(interval, LinearSolverType::cholmod)),
+        lu(first_mode_tank(interval, LinearSolverType::umfpack));
       for (int s = 0; s < 60; ++s)
         {
           chol.step();
