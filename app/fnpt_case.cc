@@ -82,6 +82,10 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   declare(prm, "Reference period", "0", Patterns::Double(0), "s",
           "Typical wave period; 0: from the wavemaker, else the tank motion, else the tank's first "
           "sloshing mode 2 pi / sqrt(g k1 tanh(k1 h)), k1 = pi/L.");
+  declare(prm, "Integrator", "rk4", Patterns::Selection("rk4|abm4"), "-",
+          "rk4: classical Runge-Kutta, 4 Laplace solves per step, damps the highest modes; abm4: Adams-Bashforth-"
+          "Moulton predictor-corrector (PECE), 2 solves per step, started by RK4, weakly unstable on the "
+          "imaginary axis: use it with a Filter interval (design notes §1.7).");
   declare(prm, "Filter interval", "0", Patterns::Integer(0, 1000000), "-",
           "Apply the 5-point Longuet-Higgins & Cokelet (1976) filter to eta and phi~ every N steps; 0: never "
           "(RK4 damps the 2dx mode itself; design notes §1.8). Degree <= 2 only.");
@@ -234,6 +238,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   steps_per_period = prm.get_double("Steps per period");
   c.reference_period = prm.get_double("Reference period");
   c.filter_interval = prm.get_integer("Filter interval");
+  c.integrator = prm.get("Integrator") == "abm4" ? TimeIntegrator::abm4 : TimeIntegrator::rk4;
   prm.leave_subsection();
   prm.enter_subsection("Initial condition");
   elevation = trim(prm.get("Elevation"));
@@ -504,14 +509,17 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   else c.reference_wave_speed = std::sqrt(c.gravity * h0);
   if (c.cells_z < 1 || c.cells_x < 1) refuse(file, "FNPT/Mesh/Cells along x", "is 0", "at least one cell");
   const double dx_node = L / (c.cells_x * c.fe_degree);
-  const double bound = fnpt::rk4_stability_bound(dx_node, c.gravity);
+  // RK4 is stable on the imaginary axis for omega dt <= 2 sqrt(2); ABM4 (PECE) only grows slowly
+  // there up to omega dt = 0.8 (+0.7 % per step, design notes §1.7), the bound used for it.
+  const bool abm4 = c.integrator == TimeIntegrator::abm4;
+  const double bound = fnpt::rk4_stability_bound(dx_node, c.gravity) * (abm4 ? 0.8 / (2 * std::sqrt(2.0)) : 1.0);
   if (c.time_step > 0)
     {
       if (c.time_step > bound)
         refuse(file, "FNPT/Time stepping/Time step",
-               "is " + str(c.time_step) + " s, above the RK4 stability bound " + str(bound) + " s for surface nodes " +
-                 str(dx_node) + " m apart",
-               "dt <= 2 sqrt(2) / sqrt(g 5.2 / dx_node)");
+               "is " + str(c.time_step) + " s, above the " + (abm4 ? "ABM4" : "RK4") + " stability bound " + str(bound) +
+                 " s for surface nodes " + str(dx_node) + " m apart",
+               abm4 ? "dt <= 0.8 / sqrt(g 5.2 / dx_node)" : "dt <= 2 sqrt(2) / sqrt(g 5.2 / dx_node)");
     }
   else
     c.time_step = std::min(c.reference_period / steps_per_period, 0.6 * bound);

@@ -113,14 +113,17 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     {
       throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
     }
-  // The RK4 bound of this very mesh: the largest eigenvalue of the discrete DtN operator.
+  // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator;
+  // omega dt <= 2 sqrt(2) for RK4, 0.8 for ABM4 (see the reader).
   const double lambda_max = tank->max_dtn_eigenvalue();
   const double omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
-  if (omega_max_dt > 2.0 * std::sqrt(2.0))
+  const bool abm4 = cfg.integrator == fnpt::TimeIntegrator::abm4;
+  const double omega_dt_bound = abm4 ? 0.8 : 2.0 * std::sqrt(2.0);
+  if (omega_max_dt > omega_dt_bound)
     throw InputError("case file '" + cf.path() + "': entry 'FNPT/Time stepping/Time step' is " +
-                     num(tank->time_step()) + " s, above the RK4 stability limit of this mesh (omega_max dt = " +
-                     num(omega_max_dt) + "); allowed: dt <= " +
-                     num(2.0 * std::sqrt(2.0) / std::sqrt(cfg.gravity * lambda_max)) + " s");
+                     num(tank->time_step()) + " s, above the " + (abm4 ? "ABM4" : "RK4") +
+                     " stability limit of this mesh (omega_max dt = " + num(omega_max_dt) + "); allowed: dt <= " +
+                     num(omega_dt_bound / std::sqrt(cfg.gravity * lambda_max)) + " s");
 
   // Every MPI rank runs the same replicated surface and writes the same files: rank 0 writes them
   // to the output folder, the others to a scratch folder removed at the end.

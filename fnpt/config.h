@@ -143,6 +143,7 @@ struct MonitorConfig
 };
 
 enum class LinearSolverType { cholmod, umfpack, mumps, amg };
+enum class TimeIntegrator { rk4, abm4 };
 
 struct FnptConfig
 {
@@ -179,7 +180,10 @@ struct FnptConfig
   // nodes (design notes §2.3), which lets a 2dx mode grow in steep progressive waves.
   bool galerkin_dynamic_condition = true;
 
-  // Time stepping (classical RK4)
+  // Time stepping: classical RK4 (4 Laplace solves per step), or ABM4, the Adams-Bashforth-Moulton
+  // fourth-order predictor-corrector in PECE form (2 solves per step; started by RK4; weakly
+  // unstable on the imaginary axis, so high modes need the filter; design notes §1.7).
+  TimeIntegrator integrator = TimeIntegrator::rk4;
   double time_step = 0;        // [s]
   double reference_period = 0; // typical wave period [s] (time step, logs)
   double reference_wave_speed = 0; // typical crest speed [m/s] (breaking monitor); 0: sqrt(g h_max)

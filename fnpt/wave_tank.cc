@@ -69,6 +69,20 @@ NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::
     }
 }
 
+void NumericalWaveTank::Impl::finish_step(double t_new)
+{
+  t = t_new;
+  ++steps;
+  relax(t);
+  evaluated = false;
+  phi_t_current = false;
+  if (cfg.filter_interval > 0 && steps % cfg.filter_interval == 0)
+    {
+      mesh.surface().smooth_lhc(eta, true);
+      mesh.surface().smooth_lhc(phis, false);
+    }
+}
+
 void NumericalWaveTank::Impl::relax(double time)
 {
   const auto &x = mesh.surface().x();
@@ -280,6 +294,40 @@ void NumericalWaveTank::step()
   const double t = d.t, dt = d.dt;
   const std::size_t n = d.eta.size();
   const std::vector<double> eta0 = d.eta, phis0 = d.phis;
+  const bool abm4 = d.cfg.integrator == TimeIntegrator::abm4 && d.history_eta.size() == 3;
+  // ABM4 remembers f_n, the rates at this step's start (RK4 steps too: they start ABM4).
+  auto remember = [&d](const std::vector<double> &fe, const std::vector<double> &fp) {
+    if (d.cfg.integrator != TimeIntegrator::abm4) return;
+    d.history_eta.insert(d.history_eta.begin(), fe);
+    d.history_phis.insert(d.history_phis.begin(), fp);
+    if (d.history_eta.size() > 3) d.history_eta.pop_back(), d.history_phis.pop_back();
+  };
+  if (abm4)
+    {
+      // Adams-Bashforth-Moulton, PECE (Hairer, Norsett & Wanner 1993, §III.1): predictor
+      // y* = y_n + dt/24 (55 f_n - 59 f_n-1 + 37 f_n-2 - 9 f_n-3), evaluation f* = f(t + dt, y*),
+      // corrector y_n+1 = y_n + dt/24 (9 f* + 19 f_n - 5 f_n-1 + f_n-2); the next step's start
+      // evaluates f_n+1 (the second solve of the step).
+      const std::vector<double> fe = d.rate_eta, fp = d.rate_phis;
+      const auto &he = d.history_eta, &hp = d.history_phis;
+      std::vector<double> ye(n), yp(n);
+      for (std::size_t j = 0; j < n; ++j)
+        {
+          ye[j] = eta0[j] + dt / 24.0 * (55 * fe[j] - 59 * he[0][j] + 37 * he[1][j] - 9 * he[2][j]);
+          yp[j] = phis0[j] + dt / 24.0 * (55 * fp[j] - 59 * hp[0][j] + 37 * hp[1][j] - 9 * hp[2][j]);
+        }
+      d.evaluated = false;
+      d.evaluate(t + dt, ye, yp);
+      for (std::size_t j = 0; j < n; ++j)
+        {
+          d.eta[j] = eta0[j] + dt / 24.0 * (9 * d.rate_eta[j] + 19 * fe[j] - 5 * he[0][j] + he[1][j]);
+          d.phis[j] = phis0[j] + dt / 24.0 * (9 * d.rate_phis[j] + 19 * fp[j] - 5 * hp[0][j] + hp[1][j]);
+        }
+      remember(fe, fp);
+      d.finish_step(t + dt);
+      return;
+    }
+  remember(d.rate_eta, d.rate_phis);
   std::vector<double> sum_eta = d.rate_eta, sum_phis = d.rate_phis; // k1
   std::vector<double> ye(n), yp(n);
   const double stage_dt[3] = {0.5 * dt, 0.5 * dt, dt};
@@ -304,16 +352,7 @@ void NumericalWaveTank::step()
       d.eta[j] = eta0[j] + dt / 6.0 * sum_eta[j];
       d.phis[j] = phis0[j] + dt / 6.0 * sum_phis[j];
     }
-  d.t = t + dt;
-  ++d.steps;
-  d.relax(d.t);
-  d.evaluated = false;
-  d.phi_t_current = false;
-  if (d.cfg.filter_interval > 0 && d.steps % d.cfg.filter_interval == 0)
-    {
-      d.mesh.surface().smooth_lhc(d.eta, true);
-      d.mesh.surface().smooth_lhc(d.phis, false);
-    }
+  d.finish_step(t + dt);
 }
 
 double NumericalWaveTank::time() const { return impl_->t; }
@@ -332,6 +371,8 @@ void NumericalWaveTank::set_state(const std::vector<double> &eta, const std::vec
     throw std::invalid_argument("set_state: wrong number of surface nodes");
   impl_->eta = eta;
   impl_->phis = phis;
+  impl_->history_eta.clear(); // a new state: ABM4 restarts with RK4
+  impl_->history_phis.clear();
   impl_->evaluated = false;
   impl_->phi_t_current = false;
 }

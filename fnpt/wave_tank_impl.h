@@ -37,11 +37,15 @@ struct NumericalWaveTank::Impl
   std::vector<RelaxationNodes> relaxation; // one per cfg.relaxation zone
   /// Blend eta, phis toward the relaxation targets at time `time` (after a step).
   void relax(double time);
+  /// After a step to t_new: the clock, relaxation zones, the filter.
+  void finish_step(double t_new);
 
   bool moving_paddle = false; // Wavemaker geometry `moving` (piston): columns follow the paddle
   double t = 0, dt = 0;
   std::size_t steps = 0;
   std::vector<double> eta, phis; // the state at t
+  // ABM4: the rates at the three previous step starts, newest first.
+  std::vector<std::vector<double>> history_eta, history_phis;
 
   // The last evaluation (geometry, factorisation, phi, rates). `evaluated` says it belongs to
   // the state at t; `phi_t_current` that phi_t was solved for it.

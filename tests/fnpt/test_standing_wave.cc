@@ -147,3 +147,40 @@ TEST(FnptStandingWave, CholmodAndUmfpackGiveTheSameWave)
       EXPECT_LT(diff / scale, 1e-11) << "refactorisation interval " << interval;
     }
 }
+
+// ABM4 (PECE, started by RK4) against RK4 on the first standing mode over two periods: both are
+// fourth-order, so their difference must fall by about 2^4 when the step is halved (T/100 ->
+// T/200; omega_max dt = 0.45 -> 0.23 on this mesh, inside ABM4's range: at T/40 it is 1.14 and
+// ABM4's highest modes grow by more than 10 % per step). ABM4 solves the Laplace problem about
+// half as often.
+TEST(FnptStandingWave, Abm4IsFourthOrderAgainstRk4AtHalfTheSolves)
+{
+  auto difference = [](int steps_per_period, std::size_t &solves_abm, std::size_t &solves_rk) {
+    FnptConfig a = first_mode_tank(1), r = first_mode_tank(1);
+    a.integrator = TimeIntegrator::abm4;
+    a.time_step = r.time_step = 1.13391748 / steps_per_period;
+    NumericalWaveTank abm(a), rk(r);
+    for (int s = 0; s < 2 * steps_per_period; ++s)
+      {
+        abm.step();
+        rk.step();
+      }
+    double diff = 0, scale = 0;
+    for (std::size_t j = 0; j < rk.n_surface_nodes(); ++j)
+      {
+        diff = std::max(diff, std::abs(abm.eta()[j] - rk.eta()[j]));
+        scale = std::max(scale, std::abs(rk.eta()[j]));
+      }
+    solves_abm = abm.timings().solves;
+    solves_rk = rk.timings().solves;
+    return diff / scale;
+  };
+  std::size_t sa = 0, sr = 0;
+  const double d100 = difference(100, sa, sr);
+  EXPECT_LT(sa, 0.6 * sr);
+  const double d200 = difference(200, sa, sr);
+  std::printf("ABM4 vs RK4 over two periods: max |eta difference| / max |eta| = %.2e (T/100), %.2e (T/200), "
+              "ratio %.1f; solves %zu vs %zu\n", d100, d200, d100 / d200, sa, sr);
+  EXPECT_LT(d100, 1e-3);
+  EXPECT_GT(d100 / d200, 10.0);
+}
