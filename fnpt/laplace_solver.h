@@ -6,7 +6,9 @@
 //
 // The stiffness matrix A_ij = int grad N_i . grad N_j is assembled unconstrained on a fixed
 // sparsity pattern; the Dirichlet rows and columns of a copy Ac are replaced by the identity
-// and Ac is factorised once per geometry (UMFPACK through deal.II's SparseDirectUMFPACK). A
+// and Ac (symmetric positive definite) is factorised once per geometry: CHOLMOD supernodal
+// Cholesky with one symbolic analysis per run (default), UMFPACK through deal.II, or PETSc (MUMPS
+// Cholesky, or CG with BoomerAMG) on the MPI ranks' rows (FnptConfig::linear_solver). A
 // Dirichlet solve is a lifting: phi = g + Ac^-1 (f - A g) with g the surface values. The same
 // factorisation serves phi and the acceleration potential phi_t (same Dirichlet/Neumann
 // partition). The weak normal flux r = A phi - f restricted to the surface dofs,
