@@ -509,17 +509,15 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   else c.reference_wave_speed = std::sqrt(c.gravity * h0);
   if (c.cells_z < 1 || c.cells_x < 1) refuse(file, "FNPT/Mesh/Cells along x", "is 0", "at least one cell");
   const double dx_node = L / (c.cells_x * c.fe_degree);
-  // RK4 is stable on the imaginary axis for omega dt <= 2 sqrt(2); ABM4 (PECE) only grows slowly
-  // there up to omega dt = 0.8 (+0.7 % per step, design notes §1.7), the bound used for it.
   const bool abm4 = c.integrator == TimeIntegrator::abm4;
-  const double bound = fnpt::rk4_stability_bound(dx_node, c.gravity) * (abm4 ? 0.8 / (2 * std::sqrt(2.0)) : 1.0);
+  const double bound = fnpt::stability_bound(dx_node, c.gravity, c.integrator);
   if (c.time_step > 0)
     {
       if (c.time_step > bound)
         refuse(file, "FNPT/Time stepping/Time step",
                "is " + str(c.time_step) + " s, above the " + (abm4 ? "ABM4" : "RK4") + " stability bound " + str(bound) +
                  " s for surface nodes " + str(dx_node) + " m apart",
-               abm4 ? "dt <= 0.8 / sqrt(g 5.2 / dx_node)" : "dt <= 2 sqrt(2) / sqrt(g 5.2 / dx_node)");
+               (abm4 ? "dt <= 0.8" : "dt <= 2 sqrt(2)") + std::string(" / sqrt(g 5.2 / dx_node)"));
     }
   else
     c.time_step = std::min(c.reference_period / steps_per_period, 0.6 * bound);

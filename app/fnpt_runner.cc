@@ -113,12 +113,11 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     {
       throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
     }
-  // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator;
-  // omega dt <= 2 sqrt(2) for RK4, 0.8 for ABM4 (see the reader).
+  // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator.
   const double lambda_max = tank->max_dtn_eigenvalue();
   const double omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
   const bool abm4 = cfg.integrator == fnpt::TimeIntegrator::abm4;
-  const double omega_dt_bound = abm4 ? 0.8 : 2.0 * std::sqrt(2.0);
+  const double omega_dt_bound = fnpt::stable_omega_dt(cfg.integrator);
   if (omega_max_dt > omega_dt_bound)
     throw InputError("case file '" + cf.path() + "': entry 'FNPT/Time stepping/Time step' is " +
                      num(tank->time_step()) + " s, above the " + (abm4 ? "ABM4" : "RK4") +

@@ -2,7 +2,6 @@
 // (a *_case.cc file), a runner, and a branch in run_case() (run_case.cc).
 #include "app/parameters_internal.h"
 
-#include <cmath>
 #include <sstream>
 
 namespace hyflume::app {
@@ -39,9 +38,8 @@ std::string fnpt_derived(const std::any &config)
   os << c.cells_x << " x " << c.cells_z << " Q" << p << " cells, " << dofs << " dofs, " << c.cells_x * p + 1
      << " surface nodes " << dx_node << " m apart; dt = " << c.time_step << " s (reference period "
      << c.reference_period << " s: " << c.reference_period / c.time_step << " steps, ";
-  const bool abm4 = c.integrator == fnpt::TimeIntegrator::abm4;
-  os << (abm4 ? "ABM4 bound " : "RK4 bound ")
-     << fnpt::rk4_stability_bound(dx_node, c.gravity) * (abm4 ? 0.8 / (2 * std::sqrt(2.0)) : 1.0) << " s)";
+  os << (c.integrator == fnpt::TimeIntegrator::abm4 ? "ABM4 bound " : "RK4 bound ")
+     << fnpt::stability_bound(dx_node, c.gravity, c.integrator) << " s)";
   if (c.reference_wave_speed > 0 && c.reference_period > 0)
     os << ", " << c.reference_wave_speed * c.reference_period / dx_node << " surface nodes per wavelength";
   static const char *solver_names[] = {"CHOLMOD", "UMFPACK", "MUMPS (PETSc)", "CG + BoomerAMG (PETSc)"};

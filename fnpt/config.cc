@@ -33,12 +33,19 @@ double FnptConfig::min_depth() const
   return m;
 }
 
-double rk4_stability_bound(double surface_node_spacing, double gravity)
+double stable_omega_dt(TimeIntegrator integrator)
+{
+  // RK4 is stable on the imaginary axis up to 2 sqrt(2); ABM4 (PECE) grows there, slowly up to
+  // 0.8 (+0.7 % per step; design notes §1.7).
+  return integrator == TimeIntegrator::abm4 ? 0.8 : 2.0 * std::sqrt(2.0);
+}
+
+double stability_bound(double surface_node_spacing, double gravity, TimeIntegrator integrator)
 {
   // omega_max = sqrt(g lambda_max), lambda_max = 5.2 / dx_node (square top cells, Q2, the worst
-  // case measured in the design notes §1.7); RK4 is stable for omega_max dt <= 2 sqrt(2).
+  // case measured in the design notes §1.7).
   const double lambda_max = 5.2 / surface_node_spacing;
-  return 2.0 * std::sqrt(2.0) / std::sqrt(gravity * lambda_max);
+  return stable_omega_dt(integrator) / std::sqrt(gravity * lambda_max);
 }
 
 } // namespace hyflume::fnpt

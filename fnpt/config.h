@@ -207,9 +207,13 @@ struct FnptConfig
   double snapshot_interval = 0; // [s]; 0: none
 };
 
-/// Largest stable RK4 step for a mesh with `surface_node_spacing`: the discrete
+/// Largest stable step of `integrator` for a mesh with `surface_node_spacing`: the discrete
 /// Dirichlet-to-Neumann operator has lambda_max * dx_node <= 5.2 for Q1/Q2 (design notes §1.7,
-/// measured), and RK4 is stable on the imaginary axis for omega dt <= 2 sqrt(2).
-double rk4_stability_bound(double surface_node_spacing, double gravity);
+/// measured), and omega_max dt may reach stable_omega_dt(integrator).
+double stability_bound(double surface_node_spacing, double gravity, TimeIntegrator integrator = TimeIntegrator::rk4);
+
+/// The largest stable omega dt of the time integrator on the imaginary axis: 2 sqrt(2) for RK4,
+/// 0.8 for ABM4 (weakly unstable there; design notes §1.7).
+double stable_omega_dt(TimeIntegrator integrator);
 
 } // namespace hyflume::fnpt

@@ -126,7 +126,7 @@ def main():
     os.makedirs(os.path.dirname(a.out), exist_ok=True)
     with open(a.out, "w") as f:
         json.dump(res, f, indent=2)
-    print(f"| wavelengths | refact. interval | length [m] | cells | dofs | s/period | assembly | factorisation | solves (CG its) | rest | x real time | load |")
+    print("| wavelengths | refact. interval | length [m] | cells | dofs | s/period | assembly | factorisation | solves (CG its) | rest | x real time | load |")
     for r in runs:
         print(f"| {r['wavelengths']} | {r['refactorisation_interval']} | {r['length_m']:.0f} | {r['cells_x']} x {r['cells_z']} | {r['dofs']} | {r['seconds_per_period']:.2f} | "
               f"{r['assembly_per_period']:.2f} | {r['factorization_per_period']:.2f} | {r['solve_per_period']:.2f} ({r['cg_iterations_per_solve']:.1f}) | "

@@ -3,6 +3,7 @@ relation, probes.csv reading, running a case with --set overrides (or reusing a 
 harmonic analysis of a gauge, and Mansard & Funke's (1980) incident/reflected split.
 """
 import csv
+import io
 import json
 import math
 import os
@@ -21,23 +22,42 @@ def wavenumber(omega, d, g=G):
     return k
 
 
-def read_csv(path):
-    """probes.csv as {column name: numpy array}."""
-    with open(path) as f:
-        rows = list(csv.reader(f))
+def parse_csv(text):
+    """A CSV table with a header line as {column name: numpy array}."""
+    rows = list(csv.reader(io.StringIO(text)))
     data = np.array([[float(v) for v in r] for r in rows[1:]])
     return {h: data[:, i] for i, h in enumerate(rows[0])}
 
 
-def run_case(hyflume, case, out, sets, reuse=False):
+def read_csv(path):
+    """probes.csv, steps.csv: {column name: numpy array}."""
+    with open(path) as f:
+        return parse_csv(f.read())
+
+
+def run_case(hyflume, case, out, sets, reuse=False, check=True):
     """Run `case` into `out` with --set overrides (unless reuse and a finished run is there);
-    returns (run.json, probes)."""
+    returns (run.json, probes). check=False: a run that stops early (exit code 3) is analysed too,
+    its exit code in run.json["exit_code"] (for a reused run: 0 if its status is ok, else 3, the
+    code of every numerical stop)."""
     cmd = [hyflume, "run", case, "--out", out] + sum([["--set", s] for s in sets], [])
+    code = None
     if not (reuse and os.path.exists(os.path.join(out, "run.json"))):
         print("$", " ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        code = subprocess.run(cmd, check=check, stdout=subprocess.DEVNULL).returncode
     with open(os.path.join(out, "run.json")) as f:
-        return json.load(f), read_csv(os.path.join(out, "probes.csv"))
+        js = json.load(f)
+    if not check:
+        js["exit_code"] = code if code is not None else (0 if js.get("status") == "ok" else 3)
+    return js, read_csv(os.path.join(out, "probes.csv"))
+
+
+def sloshing_reference(hyflume, length, depth, amplitude, omega, x, t_end, dt=0.005, modes=400):
+    """Linear sloshing solution (waves::LinearSloshingTank) at x from `hyflume reference sloshing`."""
+    cmd = [hyflume, "reference", "sloshing", "--length", str(length), "--depth", str(depth), "--amplitude",
+           str(amplitude), "--omega", str(omega), "--modes", str(modes), "--x", str(x), "--t-end", str(t_end),
+           "--dt", str(dt)]
+    return parse_csv(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
 
 
 def harmonics(t, y, omega, t0, t1, n_max=3):

@@ -11,7 +11,6 @@ Writes monitor.png, results.json and README.md into docs/validation/fnpt_breakin
 Usage: /usr/bin/python3 scripts/validate_fnpt_breaking.py [--hyflume build/app/hyflume]
 """
 import argparse
-import csv
 import json
 import os
 import subprocess
@@ -23,16 +22,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import read_csv  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_breaking.prm")
 OUT = os.path.join(ROOT, "docs", "validation", "fnpt_breaking")
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
 
 
 def depth(x):

@@ -16,18 +16,18 @@ Writes figures, results.json and README.md into docs/validation/fnpt_flume_regul
 Usage: /usr/bin/python3 scripts/validate_fnpt_flume_regular.py [--hyflume build/app/hyflume]
 """
 import argparse
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import harmonics, mansard_funke, run_case, wavenumber  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_flume_regular.prm")
@@ -37,63 +37,39 @@ T = 2 * math.pi / OMEGA
 MF_GAUGES = {"mf1": 9.0, "mf2": 9.524, "mf3": 10.4}
 
 
-def wavenumber(omega, d):
-    k = omega * omega / G
-    for _ in range(100):
-        f = G * k * math.tanh(k * d) - omega * omega
-        k -= f / (G * math.tanh(k * d) + G * k * d / math.cosh(k * d) ** 2)
-    return k
-
-
 K = wavenumber(OMEGA, D)
 KH = K * D
 H_OVER_S = 2 * (math.cosh(2 * KH) - 1) / (math.sinh(2 * KH) + 2 * KH)
 CG = 0.5 * OMEGA / K * (1 + 2 * KH / math.sinh(2 * KH))
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
+REUSE = False  # --reuse: analyse runs already in --work
 
 
 def run(hyflume, out, sets):
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    print("$", " ".join(cmd))
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "run.json")) as f:
-        return json.load(f), read_csv(os.path.join(out, "probes.csv"))
+    return run_case(hyflume, CASE, out, sets, REUSE)
 
 
 def harmonic(t, y, n, t0, t1):
-    """Complex amplitude B_n of the n-th harmonic, eta ~ Re(B_n e^{i n omega t}), by least
-    squares over an integer number of periods in [t0, t1]."""
-    periods = int((t1 - t0) / T)
-    m = (t >= t0) & (t <= t0 + periods * T)
-    tt, yy = t[m], y[m]
-    cols = [np.ones_like(tt)]
-    for j in range(1, 4):
-        cols += [np.cos(j * OMEGA * tt), np.sin(j * OMEGA * tt)]
-    c = np.linalg.lstsq(np.vstack(cols).T, yy, rcond=None)[0]
-    return c[2 * n - 1] - 1j * c[2 * n]
+    """Complex amplitude B_n of the n-th harmonic, eta ~ Re(B_n e^{i n omega t}), over the whole
+    periods in [t0, t1]."""
+    return harmonics(t, y, OMEGA, t0, t1)[n - 1]
 
 
-def mansard_funke(probes, t0, t1):
-    """Incident and reflected complex amplitudes from three gauges (Mansard & Funke 1980):
-    least squares of B_p = Z_I exp(-i k x_p) + Z_R exp(i k x_p)."""
-    xs = np.array(list(MF_GAUGES.values()))
-    B = np.array([harmonic(probes["t"], probes[n], 1, t0, t1) for n in MF_GAUGES])
-    M = np.vstack([np.exp(-1j * K * xs), np.exp(1j * K * xs)]).T
-    zi, zr = np.linalg.lstsq(M, B, rcond=None)[0]
-    return abs(zi), abs(zr)
+def mansard_funke_split(probes, t0, t1):
+    """Incident and reflected first-harmonic amplitudes at the three-gauge array (Mansard & Funke 1980)."""
+    B = [harmonic(probes["t"], probes[n], 1, t0, t1) for n in MF_GAUGES]
+    return mansard_funke(B, list(MF_GAUGES.values()), K)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_flume_regular"))
+    ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()
+    global REUSE
+    REUSE = args.reuse
     os.makedirs(OUT, exist_ok=True)
     # Analysis window: after the ramp, the front and the zone's first reflection have passed the
     # gauges (t > 30 s = 15 T), to the end (60 s).
@@ -105,7 +81,7 @@ def main():
     js, ps = run(args.hyflume, os.path.join(args.work, "small_stroke"),
                  [f"Wavemaker/Stroke={small_stroke}", "Time/Snapshot interval=0", "Case/Name=fnpt_flume_small_stroke"])
     H3 = 2 * abs(harmonic(ps["t"], ps["x3h"], 1, t0, t1))
-    zi, zr = mansard_funke(ps, t0, t1)
+    zi, zr = mansard_funke_split(ps, t0, t1)
     res["small_stroke"] = {"stroke": small_stroke, "H_3h": H3, "H_over_S_3h": H3 / small_stroke,
                            "error_relative": H3 / small_stroke / H_OVER_S - 1,
                            "incident_height_mf": 2 * zi, "reflection_coefficient": zr / zi,
@@ -113,7 +89,7 @@ def main():
 
     jf, pf = run(args.hyflume, os.path.join(args.work, "full_stroke"), ["Time/Snapshot interval=2"])
     S = 0.2
-    zi_f, zr_f = mansard_funke(pf, t0, t1)
+    zi_f, zr_f = mansard_funke_split(pf, t0, t1)
     gauges = {"x3h": 3.0, "mf1": 9.0, "mf2": 9.524, "mf3": 10.4, "x12": 12.0, "zone_mid": 24.0}
     harm = {n: [abs(harmonic(pf["t"], pf[n], j, t0, t1)) for j in (1, 2, 3)] for n in gauges}
     res["full_stroke"] = {"stroke": S, "status": jf["status"], "message": jf["message"],

@@ -15,12 +15,9 @@ Writes figures, results.json and README.md into docs/validation/fnpt_sloshing_re
 Usage: /usr/bin/python3 scripts/validate_fnpt_sloshing_resonant.py [--hyflume build/app/hyflume]
 """
 import argparse
-import csv
-import io
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -29,6 +26,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import run_case, sloshing_reference  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_sloshing_resonant.prm")
 OUT = os.path.join(ROOT, "docs", "validation", "fnpt_sloshing_resonant")
@@ -36,27 +36,16 @@ G, L, D, OMEGA, A, T_END = 9.81, 1.0, 0.163, 3.807776, 0.00489, 10.0
 T = 2 * math.pi / OMEGA
 
 
-def table(text):
-    rows = list(csv.reader(io.StringIO(text)))
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(rows[0])}
+REUSE = False  # --reuse: analyse runs already in --work
 
 
 def run(hyflume, out, sets):
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    print("$", " ".join(cmd))
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "run.json")) as f:
-        js = json.load(f)
-    js["exit_code"] = r.returncode
-    with open(os.path.join(out, "probes.csv")) as f:
-        return js, table(f.read())
+    # The case amplitude may stop on breaking (exit code 3): analysed, not an error here.
+    return run_case(hyflume, CASE, out, sets, REUSE, check=False)
 
 
 def reference(hyflume, a, x=0.0, dt=0.005):
-    cmd = [hyflume, "reference", "sloshing", "--length", str(L), "--depth", str(D), "--amplitude", str(a),
-           "--omega", str(OMEGA), "--modes", "400", "--x", str(x), "--t-end", str(T_END), "--dt", str(dt)]
-    return table(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    return sloshing_reference(hyflume, L, D, a, OMEGA, x, T_END, dt)
 
 
 def per_period(t, y):
@@ -75,7 +64,10 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_sloshing_resonant"))
+    ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()
+    global REUSE
+    REUSE = args.reuse
     os.makedirs(OUT, exist_ok=True)
     res = {"reference": {"omega": OMEGA, "kh": math.pi * D / L, "period": T, "a": A}}
 

@@ -17,11 +17,9 @@ Writes figures, results.json and README.md into docs/validation/fnpt_standing_wa
 Usage: /usr/bin/python3 scripts/validate_fnpt_standing_wave.py [--hyflume build/app/hyflume]
 """
 import argparse
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -31,6 +29,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fnpt_validation import read_csv, run_case  # noqa: E402
 from standing_wave_theory import StandingWaveExpansion, tadjbakhsh_keller_omega2  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -43,20 +42,9 @@ OMEGA_LIN = math.sqrt(G * K * math.tanh(KH))
 T_LIN = 2 * math.pi / OMEGA_LIN
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    data = np.array([[float(v) for v in r] for r in rows[1:]])
-    return {h: data[:, i] for i, h in enumerate(head)}
-
-
 def run(hyflume, out, sets):
-    cmd = [hyflume, "run", CASE, "--out", out] + sum([["--set", s] for s in sets], [])
-    print("$", " ".join(cmd))
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "run.json")) as f:
-        return json.load(f), read_csv(os.path.join(out, "probes.csv")), read_csv(os.path.join(out, "steps.csv"))
+    js, probes = run_case(hyflume, CASE, out, sets)
+    return js, probes, read_csv(os.path.join(out, "steps.csv"))
 
 
 def period_from_upcrossings(t, y):

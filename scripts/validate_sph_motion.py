@@ -229,7 +229,6 @@ def sloshing_reference(build, omega, x, t_end, a=0.05, L=2.0, d=1.0):
 
 def sloshing(build, threads):
     rows, res = [], {}
-    d = 1.0
     fig, ax = plt.subplots(2, 1, figsize=(9, 7))
     for name, n in (("sloshing_lin_50", 50), ("sloshing_lin_100", 100)):
         out = run(build, name, threads)
@@ -248,7 +247,6 @@ def sloshing(build, threads):
     ax[0].plot(ref["t"], ref["eta"], "k--", lw=0.8, label="linear analytic")
     # The same tank in the FNPT solver (fully nonlinear potential flow): at a = 0.05 m the response
     # (0.15 m, k A = 0.2) is nonlinear, so the linear solution is not the whole answer there.
-    sph100 = probes(run(build, "sloshing_lin_100", threads))
     for fname, sname, amp in (("fnpt_sloshing_linear", "sloshing_lin_100", 0.05),
                               ("fnpt_sloshing_linear_a02", "sloshing_lin_100_a02", 0.02)):
         fo, so = probes(run(build, fname, threads)), probes(run(build, sname, threads))
