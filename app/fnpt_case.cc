@@ -72,6 +72,11 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "sparse LU (UMFPACK through deal.II), serial; mumps: sparse direct Cholesky (MUMPS through "
           "PETSc); amg: CG to 1e-12 with hypre BoomerAMG (PETSc). mumps and amg distribute the matrix rows over "
           "the ranks of mpirun -np N (the mesh and the free surface are replicated; rank 0 writes the output).");
+  declare(prm, "Triangulation", "replicated", Patterns::Selection("replicated|distributed"), "-",
+          "replicated: every MPI rank holds the whole mesh and assembles the whole matrix (only the solve is "
+          "distributed); distributed: parallel::distributed::Triangulation (p4est), each rank holds, maps and "
+          "assembles its own cells into distributed PETSc matrices (the 1D free surface stays replicated). "
+          "distributed needs Linear solver = mumps or amg.");
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   declare(prm, "Time step", "0", Patterns::Double(0), "s",
@@ -232,6 +237,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                       : ls == "umfpack" ? LinearSolverType::umfpack
                                         : LinearSolverType::cholmod;
   }
+  c.distributed_mesh = prm.get("Triangulation") == "distributed";
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   c.time_step = prm.get_double("Time step");
@@ -307,6 +313,11 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   c.monitor.sawtooth_warn = prm.get_double("Sawtooth warning");
   c.monitor.stop_on_breaking = prm.get_bool("Stop on breaking");
   prm.leave_subsection();
+
+  if (c.distributed_mesh && c.linear_solver != LinearSolverType::mumps && c.linear_solver != LinearSolverType::amg)
+    refuse(file, "FNPT/Mesh/Triangulation", std::string("is distributed with the serial Linear solver ") +
+             (c.linear_solver == LinearSolverType::umfpack ? "umfpack" : "cholmod"),
+           "replicated, or Linear solver = mumps or amg");
 
   // --- geometry ---------------------------------------------------------------------------
   const double L = c.length;

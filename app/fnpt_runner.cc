@@ -161,7 +161,10 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                  {"cells_z", cfg.cells_z},
                  {"degree", cfg.fe_degree},
                  {"dofs", tank->n_dofs()},
-                 {"surface_nodes", tank->n_surface_nodes()}};
+                 {"surface_nodes", tank->n_surface_nodes()},
+                 {"triangulation", cfg.distributed_mesh ? "distributed" : "replicated"},
+                 {"owned_cells_per_rank", tank->owned_cells_per_rank()},
+                 {"held_cells_per_rank", tank->held_cells_per_rank()}};
   run["end_time"] = rs.end_time;
   run["outputs"] = {{"probes", "probes.csv"}, {"steps", "steps.csv"}, {"snapshots", fnpt::FieldWriter::index_name},
                     {"log", "log.txt"}};

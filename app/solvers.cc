@@ -45,6 +45,7 @@ std::string fnpt_derived(const std::any &config)
   static const char *solver_names[] = {"CHOLMOD", "UMFPACK", "MUMPS (PETSc)", "CG + BoomerAMG (PETSc)"};
   os << "; Laplace solver " << solver_names[static_cast<int>(c.linear_solver)];
   if (c.refactorization_interval > 1) os << ", refactorised every " << c.refactorization_interval << " stages";
+  if (c.distributed_mesh) os << " on a distributed mesh (parallel::distributed::Triangulation)";
   for (const auto &zone : c.relaxation) os << "; " << zone.description;
   return os.str();
 }

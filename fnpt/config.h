@@ -172,9 +172,15 @@ struct FnptConfig
   // Linear solver of the Laplace problems: CHOLMOD (supernodal Cholesky, serial, symbolic analysis
   // once: the sparsity pattern never changes); UMFPACK (LU, serial, deal.II); MUMPS (PETSc, direct,
   // MPI-parallel); CG with hypre BoomerAMG (PETSc, MPI-parallel). With MUMPS or AMG the rows of
-  // the matrix are distributed over the MPI ranks (mpirun); the mesh, the assembly and the free
-  // surface are replicated on every rank (a 2D strip: a few 10^4 dofs).
+  // the matrix are distributed over the MPI ranks (mpirun); the mesh and the assembly are
+  // replicated on every rank unless distributed_mesh (below).
   LinearSolverType linear_solver = LinearSolverType::cholmod;
+  // false: every MPI rank holds the whole mesh and assembles the whole matrix (only the PETSc
+  // solve is distributed). true: a parallel::distributed::Triangulation (p4est): each rank holds,
+  // maps and assembles its own cells (plus one ghost layer) into distributed PETSc matrices; the
+  // 1D free surface (a few thousand nodes) stays replicated, and the surface flux and point
+  // samples are summed over the ranks. Needs mumps or amg.
+  bool distributed_mesh = false;
   // Nonlinear terms of the dynamic condition: true = Galerkin (L2 projection with 2p + 1 Gauss
   // points per surface element, like the kinematic condition); false = collocation at the
   // nodes (design notes §2.3), which lets a 2dx mode grow in steep progressive waves.

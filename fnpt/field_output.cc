@@ -2,6 +2,7 @@
 
 #include "fnpt/wave_tank_impl.h"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
@@ -89,6 +90,7 @@ void FieldWriter::write(const NumericalWaveTank &tank)
     for (auto cell = mesh.displacement_dof_handler().begin_active(); cell != mesh.displacement_dof_handler().end();
          ++cell, ++cs)
       {
+        if (!cell->is_locally_owned()) continue;
         cell->get_dof_indices(local);
         cs->get_dof_indices(scalar);
         for (unsigned int k = 0; k < fe.n_dofs_per_cell(); ++k)
@@ -107,20 +109,46 @@ void FieldWriter::write(const NumericalWaveTank &tank)
   DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
   out.write_filtered_data(filter);
 
+  std::vector<double> nodes;
+  filter.fill_node_data(nodes);
+  std::vector<unsigned int> cells;
+  filter.fill_cell_data(0, cells);
+  std::size_t n_nodes = filter.n_nodes(), n_cells = filter.n_cells();
+  std::vector<std::vector<double>> sets(filter.n_data_sets());
+  for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
+    sets[i].assign(filter.get_data_set(i), filter.get_data_set(i) + n_nodes * filter.get_data_set_dim(i));
+  if (mesh.distributed())
+    {
+      // Each rank built the patches of its own cells: rank 0 gathers them into one snapshot (the
+      // nodes on the partition boundaries appear once per rank; ParaView does not mind).
+      const auto all_nodes = Utilities::MPI::gather(MPI_COMM_WORLD, nodes);
+      const auto all_cells = Utilities::MPI::gather(MPI_COMM_WORLD, cells);
+      std::vector<std::vector<std::vector<double>>> all_sets;
+      for (const auto &set : sets) all_sets.push_back(Utilities::MPI::gather(MPI_COMM_WORLD, set));
+      if (Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0) return;
+      nodes.clear();
+      cells.clear();
+      for (auto &set : sets) set.clear();
+      for (std::size_t r = 0; r < all_nodes.size(); ++r)
+        {
+          const auto offset = static_cast<unsigned int>(nodes.size() / 2);
+          nodes.insert(nodes.end(), all_nodes[r].begin(), all_nodes[r].end());
+          for (unsigned int v : all_cells[r]) cells.push_back(v + offset);
+          for (std::size_t i = 0; i < sets.size(); ++i) sets[i].insert(sets[i].end(), all_sets[i][r].begin(), all_sets[i][r].end());
+        }
+      n_nodes = nodes.size() / 2;
+      n_cells = cells.size() / 4;
+    }
+
   char name[64];
   std::snprintf(name, sizeof name, "fnpt_%06zu.h5", entries_.size());
   const fs::path path = fs::path(dir_) / "snapshots" / name;
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error("HDF5: cannot create " + path.string());
-  std::vector<double> nodes;
-  filter.fill_node_data(nodes);
-  std::vector<unsigned int> cells;
-  filter.fill_cell_data(0, cells);
-  const std::size_t n_nodes = filter.n_nodes(), n_cells = filter.n_cells();
   write_dataset(file, "nodes", H5T_NATIVE_DOUBLE, nodes.data(), n_nodes, 2);
   write_dataset(file, "cells", H5T_NATIVE_UINT, cells.data(), n_cells, 4);
   for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
-    write_dataset(file, filter.get_data_set_name(i), H5T_NATIVE_DOUBLE, filter.get_data_set(i), n_nodes,
+    write_dataset(file, filter.get_data_set_name(i), H5T_NATIVE_DOUBLE, sets[i].data(), n_nodes,
                   filter.get_data_set_dim(i));
   const hsize_t one = 1;
   const hid_t aspace = H5Screate_simple(1, &one, nullptr);

@@ -1,10 +1,16 @@
 #include "fnpt/flume_mesh.h"
 
+#include "fnpt/parallel.h"
+
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hyflume::fnpt {
@@ -16,10 +22,9 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
   , length_(c.length)
   , nx_(c.cells_x)
   , nz_(c.cells_z)
+  , distributed_(c.distributed_mesh)
   , fe_(c.fe_degree)
   , fe_disp_(FE_Q<2>(c.fe_degree), 2)
-  , dof_(tria_)
-  , dof_disp_(tria_)
 {
   if (nx_ < 1 || nz_ < 1 || c.fe_degree < 1) throw std::invalid_argument("FlumeMesh: empty mesh");
   // Layer interfaces of the reference column.
@@ -32,30 +37,69 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
     }
   layer_z_.front() = -h0_;
   layer_z_.back() = 0.0;
+  // The reference mesh: nx x nz cells directly, or (distributed) a coarse mesh of
+  // (nx / 2^r) x (nz / 2^r) trees refined r times (r as large as nx and nz allow), so that p4est
+  // partitions fine cells and no rank stores the whole mesh (deal.II keeps every coarse cell on
+  // every rank). Bisection puts the fine layer interfaces halfway between the coarse ones; for
+  // non-uniform layers the vertices are then moved onto the exact interfaces layer_z_, which gives
+  // the same reference mesh as the serial one.
+  unsigned int levels = 0;
+  if (distributed_)
+    {
+      ensure_parallel_environment();
+      tria_ = std::make_unique<parallel::distributed::Triangulation<2>>(MPI_COMM_WORLD);
+      while (nx_ % (2u << levels) == 0 && nz_ % (2u << levels) == 0) ++levels;
+    }
+  else
+    tria_ = std::make_unique<Triangulation<2>>();
+  const unsigned int coarse_x = nx_ >> levels, coarse_z = nz_ >> levels;
   std::vector<std::vector<double>> steps(2);
-  steps[0].assign(nx_, length_ / nx_);
-  for (unsigned int j = 0; j < nz_; ++j) steps[1].push_back(layer_z_[j + 1] - layer_z_[j]);
-  GridGenerator::subdivided_hyper_rectangle(tria_, steps, Point<2>(0, -h0_), Point<2>(length_, 0), true);
+  steps[0].assign(coarse_x, length_ / coarse_x);
+  for (unsigned int j = 0; j < coarse_z; ++j)
+    steps[1].push_back(layer_z_[(j + 1) << levels] - layer_z_[j << levels]);
+  GridGenerator::subdivided_hyper_rectangle(*tria_, steps, Point<2>(0, -h0_), Point<2>(length_, 0), true);
+  if (levels > 0)
+    {
+      tria_->refine_global(levels);
+      if (c.layers != LayerDistribution::uniform)
+        GridTools::transform(
+          [this, levels](const Point<2> &p) {
+            // The coarse layer J holding p, the bisection index inside it, the exact interface.
+            const unsigned int per = 1u << levels, coarse = nz_ / per;
+            unsigned int J = 0;
+            while (J + 1 < coarse && p[1] > layer_z_[(J + 1) * per] + 1e-12 * h0_) ++J;
+            const double z0 = layer_z_[J * per], z1 = layer_z_[(J + 1) * per];
+            const auto k = static_cast<unsigned int>(std::lround((p[1] - z0) / (z1 - z0) * per));
+            return Point<2>(p[0], layer_z_[J * per + std::min(k, per)]);
+          },
+          *tria_);
+    }
 
+  dof_.reinit(*tria_);
+  dof_disp_.reinit(*tria_);
   dof_.distribute_dofs(fe_);
   dof_disp_.distribute_dofs(fe_disp_);
   displacement_.reinit(dof_disp_.n_dofs());
 
-  // Reference position of every scalar dof, from the affine reference cells.
+  // Reference position of every scalar dof (of this rank's cells and ghosts), from the affine
+  // reference cells.
   const auto n = dof_.n_dofs();
   const auto &unit = fe_.get_unit_support_points();
   const unsigned int dpc = fe_.n_dofs_per_cell();
-  std::vector<double> dof_x(n, 0.0);
+  std::vector<double> dof_x(n, std::numeric_limits<double>::quiet_NaN());
   dof_zref_.assign(n, 0.0);
   disp_z_dof_.assign(n, numbers::invalid_dof_index);
   disp_x_dof_.assign(n, numbers::invalid_dof_index);
-  cells_.resize(tria_.n_active_cells());
-  cell_dofs_.resize(tria_.n_active_cells());
+  const std::size_t n_cells = std::size_t(nx_) * nz_;
+  cells_.resize(n_cells);
+  cell_dofs_.resize(n_cells);
+  cell_owned_.assign(n_cells, 0);
   const double dx = length_ / nx_;
   std::vector<types::global_dof_index> local(dpc), local_disp(fe_disp_.n_dofs_per_cell());
   auto cell_disp = dof_disp_.begin_active();
   for (auto cell = dof_.begin_active(); cell != dof_.end(); ++cell, ++cell_disp)
     {
+      if (cell->is_artificial()) continue;
       const Point<2> v0 = cell->vertex(0), v3 = cell->vertex(3);
       const Point<2> centre = cell->center();
       const unsigned int i = std::min<unsigned int>(nx_ - 1, static_cast<unsigned int>(centre[0] / dx));
@@ -63,6 +107,7 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
         std::upper_bound(layer_z_.begin(), layer_z_.end(), centre[1]) - layer_z_.begin() - 1);
       const unsigned int index = cell_index(i, std::min(j, nz_ - 1));
       cells_[index] = cell;
+      cell_owned_[index] = cell->is_locally_owned();
       cell->get_dof_indices(local);
       cell_dofs_[index] = local;
       for (unsigned int k = 0; k < dpc; ++k)
@@ -78,27 +123,37 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
           if (ci.first == 0) disp_x_dof_[local[ci.second]] = local_disp[k];
         }
     }
+  for (types::global_dof_index d = 0; d < n; ++d)
+    if (!std::isnan(dof_x[d])) relevant_dofs_.push_back(d);
 
-  // Columns: the distinct x of the dofs.
-  std::vector<double> xs(dof_x);
+  // Columns: the distinct x of the dofs (of all ranks: each contributes those it sees).
+  std::vector<double> xs;
+  for (auto d : relevant_dofs_) xs.push_back(dof_x[d]);
+  if (distributed_)
+    {
+      std::vector<double> all;
+      for (const auto &part : Utilities::MPI::all_gather(MPI_COMM_WORLD, xs)) all.insert(all.end(), part.begin(), part.end());
+      xs = std::move(all);
+    }
   std::sort(xs.begin(), xs.end());
   const double tol = 1e-9 * dx;
   std::vector<double> columns;
   for (double x : xs)
     if (columns.empty() || x > columns.back() + tol) columns.push_back(x);
   if (columns.size() != nx_ * fe_.degree + 1) throw std::logic_error("FlumeMesh: unexpected column count");
-  dof_column_.resize(n);
-  dof_sigma_.resize(n);
+  dof_column_.assign(n, 0);
+  dof_sigma_.assign(n, 0.0);
   surface_dofs_.assign(columns.size(), numbers::invalid_dof_index);
-  for (types::global_dof_index d = 0; d < n; ++d)
+  for (auto d : relevant_dofs_)
     {
       const auto it = std::lower_bound(columns.begin(), columns.end(), dof_x[d] - tol);
       dof_column_[d] = static_cast<unsigned int>(it - columns.begin());
       dof_sigma_[d] = (dof_zref_[d] + h0_) / h0_;
       if (std::abs(dof_zref_[d]) < 1e-9 * h0_) surface_dofs_[dof_column_[d]] = d;
     }
-  for (auto d : surface_dofs_)
-    if (d == numbers::invalid_dof_index) throw std::logic_error("FlumeMesh: column without surface dof");
+  if (!distributed_)
+    for (auto d : surface_dofs_)
+      if (d == numbers::invalid_dof_index) throw std::logic_error("FlumeMesh: column without surface dof");
   // Exact end points (the far wall at L).
   columns.front() = 0.0;
   columns.back() = length_;
@@ -112,11 +167,12 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
   move(std::vector<double>(columns.size(), 0.0));
 }
 
+FlumeMesh::~FlumeMesh() = default;
+
 void FlumeMesh::move(const std::vector<double> &eta)
 {
-  const auto n = dof_.n_dofs();
-  dof_z_.resize(n);
-  for (types::global_dof_index d = 0; d < n; ++d)
+  dof_z_.resize(dof_.n_dofs());
+  for (const auto d : relevant_dofs_)
     {
       const unsigned int col = dof_column_[d];
       const double h = column_depth_[col];

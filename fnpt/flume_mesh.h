@@ -12,6 +12,14 @@
 //
 // Because z is linear in z_ref inside each cell, the map inverts in closed form: the
 // SigmaLocator finds the cell and unit point of any (x, z) in O(1) (design notes §2.5).
+//
+// Distributed (FnptConfig::distributed_mesh): the same reference mesh as a
+// parallel::distributed::Triangulation (p4est), built as a coarse mesh refined r times (r as large
+// as nx and nz allow, uniform layers; r = 0 for surface-clustered layers), so each MPI rank stores
+// only its own cells and one ghost layer. The per-dof tables are sized by the global dof count but
+// filled for this rank's relevant dofs only (relevant_dofs()); cell-table entries and surface dofs
+// of other ranks' cells are absent (owns_cell(), surface_dofs() = invalid_dof_index). The columns
+// and the 1D surface are whole on every rank.
 #pragma once
 
 #include "fnpt/config.h"
@@ -51,8 +59,16 @@ class FlumeMesh
 {
 public:
   explicit FlumeMesh(const FnptConfig &config);
+  ~FlumeMesh();
 
-  const dealii::Triangulation<2> &triangulation() const { return tria_; }
+  const dealii::Triangulation<2> &triangulation() const { return *tria_; }
+  /// The mesh is a parallel::distributed::Triangulation (each rank holds its own cells).
+  bool distributed() const { return distributed_; }
+  /// Dofs whose tables (column, sigma, z) are known here: all of them, or the locally relevant
+  /// ones of a distributed mesh.
+  const std::vector<dealii::types::global_dof_index> &relevant_dofs() const { return relevant_dofs_; }
+  /// The cell-table entry `index` is a cell of this rank (always, unless distributed).
+  bool owns_cell(unsigned int index) const { return cell_owned_[index] != 0; }
   const dealii::FE_Q<2> &fe() const { return fe_; }
   const dealii::DoFHandler<2> &dof_handler() const { return dof_; }
   const dealii::FESystem<2> &displacement_fe() const { return fe_disp_; }
@@ -67,7 +83,8 @@ public:
   double reference_depth() const { return h0_; }
   double length() const { return length_; }
 
-  /// Surface dofs ordered by x; surface node j sits on column j.
+  /// Surface dofs ordered by x; surface node j sits on column j (invalid_dof_index where a
+  /// distributed mesh does not hold the column here).
   const std::vector<dealii::types::global_dof_index> &surface_dofs() const { return surface_dofs_; }
   const SurfaceOperators &surface() const { return *surface_; }
   /// Still-water depth h at each column (surface node).
@@ -117,7 +134,8 @@ public:
 private:
   double h0_, length_;
   unsigned int nx_, nz_;
-  dealii::Triangulation<2> tria_;
+  bool distributed_ = false;
+  std::unique_ptr<dealii::Triangulation<2>> tria_;
   dealii::FE_Q<2> fe_;
   dealii::FESystem<2> fe_disp_;
   dealii::DoFHandler<2> dof_, dof_disp_;
@@ -136,6 +154,8 @@ private:
   std::vector<dealii::types::global_dof_index> surface_dofs_;
   std::vector<double> column_depth_;
   std::unique_ptr<SurfaceOperators> surface_;
+  std::vector<dealii::types::global_dof_index> relevant_dofs_;
+  std::vector<char> cell_owned_;
   std::vector<dealii::DoFHandler<2>::active_cell_iterator> cells_;
   std::vector<std::vector<dealii::types::global_dof_index>> cell_dofs_;
 };

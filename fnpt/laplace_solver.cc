@@ -11,6 +11,7 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
@@ -61,6 +62,30 @@ struct StiffnessCopy
   std::vector<types::global_dof_index> dofs;
   double bad_x = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// K_ij = int grad N_i . grad N_j over one cell of the current (mapped) geometry.
+void cell_stiffness(const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy)
+{
+  FEValues<2> &fev = scratch.fev;
+  fev.reinit(cell);
+  const unsigned int dpc = fev.get_fe().n_dofs_per_cell(), nq = fev.n_quadrature_points;
+  copy.local.reinit(dpc, dpc);
+  copy.dofs.resize(dpc);
+  copy.bad_x = std::numeric_limits<double>::quiet_NaN();
+  for (unsigned int q = 0; q < nq; ++q)
+    {
+      const double jxw = fev.JxW(q);
+      if (!(jxw > 0)) copy.bad_x = cell->center()[0];
+      for (unsigned int i = 0; i < dpc; ++i)
+        {
+          const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
+          for (unsigned int j = 0; j <= i; ++j) copy.local(i, j) += gi * fev.shape_grad(j, q);
+        }
+    }
+  for (unsigned int i = 0; i < dpc; ++i)
+    for (unsigned int j = i + 1; j < dpc; ++j) copy.local(i, j) = copy.local(j, i);
+  cell->get_dof_indices(copy.dofs);
+}
 } // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -106,6 +131,66 @@ void petsc_check(PetscErrorCode ierr, const char *what)
 }
 } // namespace
 
+/// The KSP of both PETSc backends (replicated rows or distributed mesh): MUMPS Cholesky (PREONLY),
+/// or CG to 1e-12 preconditioned by BoomerAMG or, between refactorisations, by the last MUMPS
+/// factorisation.
+struct PetscKsp
+{
+  KSP ksp = nullptr;
+  bool iterative = false;
+  PetscKsp(MPI_Comm comm, LinearSolverType type, unsigned int interval)
+  {
+    iterative = type == LinearSolverType::amg || interval > 1;
+    petsc_check(KSPCreate(comm, &ksp), "KSPCreate");
+    PC pc;
+    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    if (type == LinearSolverType::amg)
+      {
+        petsc_check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
+        petsc_check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType(boomeramg)");
+      }
+    else
+      {
+        petsc_check(PCSetType(pc, PCCHOLESKY), "PCSetType(cholesky)");
+        petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType(mumps)");
+      }
+    petsc_check(KSPSetType(ksp, iterative ? KSPCG : KSPPREONLY), "KSPSetType");
+    if (iterative)
+      {
+        // Relative to the right-hand side, as the UMFPACK-preconditioned CG: 1e-12.
+        petsc_check(KSPSetTolerances(ksp, 1e-12, 1e-300, PETSC_DEFAULT, 1000), "KSPSetTolerances");
+        petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+        petsc_check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+      }
+  }
+  PetscKsp(const PetscKsp &) = delete;
+  PetscKsp &operator=(const PetscKsp &) = delete;
+  ~PetscKsp()
+  {
+    if (ksp) KSPDestroy(&ksp);
+  }
+  /// The operator for the next solves; rebuild: a new preconditioner (factorisation or AMG
+  /// hierarchy) now, else keep the last one.
+  void set_operator(Mat A, bool rebuild)
+  {
+    petsc_check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
+    petsc_check(KSPSetReusePreconditioner(ksp, rebuild ? PETSC_FALSE : PETSC_TRUE), "KSPSetReusePreconditioner");
+    if (rebuild) petsc_check(KSPSetUp(ksp), "KSPSetUp (factorisation / AMG set-up)");
+  }
+  /// x <- A^-1 b (x is the initial guess when iterative); the iterations (0 for the direct solve).
+  int solve(Vec b, Vec x)
+  {
+    petsc_check(KSPSolve(ksp, b, x), "KSPSolve");
+    KSPConvergedReason reason;
+    petsc_check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
+    if (reason < 0)
+      throw std::runtime_error("the PETSc Laplace solve did not converge (KSPConvergedReason " + std::to_string(reason) + ")");
+    PetscInt its = 0;
+    petsc_check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
+    return iterative ? static_cast<int>(its) : 0;
+  }
+};
+
 struct LaplaceSolver::Petsc
 {
   MPI_Comm comm = MPI_COMM_WORLD;
@@ -113,8 +198,7 @@ struct LaplaceSolver::Petsc
   std::vector<int> counts, displacements; // rows per rank, first row per rank (MPI_Allgatherv)
   PETScWrappers::MPI::SparseMatrix A;
   PETScWrappers::MPI::Vector x, b;
-  KSP ksp = nullptr;
-  bool iterative = false;
+  std::unique_ptr<PetscKsp> ksp;
   std::vector<types::global_dof_index> cols;
   std::vector<PetscScalar> vals;
   std::vector<double> gathered;
@@ -143,33 +227,7 @@ struct LaplaceSolver::Petsc
     x.reinit(owned, comm);
     b.reinit(owned, comm);
     gathered.resize(n);
-
-    iterative = type == LinearSolverType::amg || interval > 1;
-    petsc_check(KSPCreate(comm, &ksp), "KSPCreate");
-    PC pc;
-    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
-    if (type == LinearSolverType::amg)
-      {
-        petsc_check(PCSetType(pc, PCHYPRE), "PCSetType(hypre)");
-        petsc_check(PCHYPRESetType(pc, "boomeramg"), "PCHYPRESetType(boomeramg)");
-      }
-    else
-      {
-        petsc_check(PCSetType(pc, PCCHOLESKY), "PCSetType(cholesky)");
-        petsc_check(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS), "PCFactorSetMatSolverType(mumps)");
-      }
-    petsc_check(KSPSetType(ksp, iterative ? KSPCG : KSPPREONLY), "KSPSetType");
-    if (iterative)
-      {
-        // Relative to the right-hand side, as the UMFPACK-preconditioned CG: 1e-12.
-        petsc_check(KSPSetTolerances(ksp, 1e-12, 1e-300, PETSC_DEFAULT, 1000), "KSPSetTolerances");
-        petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-        petsc_check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
-      }
-  }
-  ~Petsc()
-  {
-    if (ksp) KSPDestroy(&ksp);
+    ksp = std::make_unique<PetscKsp>(comm, type, interval);
   }
 
   /// Copies this rank's rows of Ac and hands them to the KSP; rebuild: a new preconditioner
@@ -188,9 +246,7 @@ struct LaplaceSolver::Petsc
         A.set(row, cols, vals);
       }
     A.compress(VectorOperation::insert);
-    petsc_check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
-    petsc_check(KSPSetReusePreconditioner(ksp, rebuild ? PETSC_FALSE : PETSC_TRUE), "KSPSetReusePreconditioner");
-    if (rebuild) petsc_check(KSPSetUp(ksp), "KSPSetUp (factorisation / AMG set-up)");
+    ksp->set_operator(A, rebuild);
   }
 
   /// Solves Ac x = rhs (x starts from `guess` when iterative); the whole solution on every rank.
@@ -207,13 +263,7 @@ struct LaplaceSolver::Petsc
       }
     petsc_check(VecRestoreArray(b, &pb), "VecRestoreArray");
     petsc_check(VecRestoreArray(x, &px), "VecRestoreArray");
-    petsc_check(KSPSolve(ksp, b, x), "KSPSolve");
-    KSPConvergedReason reason;
-    petsc_check(KSPGetConvergedReason(ksp, &reason), "KSPGetConvergedReason");
-    if (reason < 0)
-      throw std::runtime_error("the PETSc Laplace solve did not converge (KSPConvergedReason " + std::to_string(reason) + ")");
-    PetscInt its = 0;
-    petsc_check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
+    const int its = ksp->solve(b, x);
     const PetscScalar *cx;
     petsc_check(VecGetArrayRead(x, &cx), "VecGetArrayRead");
     const int r = mpi_rank();
@@ -221,7 +271,169 @@ struct LaplaceSolver::Petsc
     petsc_check(VecRestoreArrayRead(x, &cx), "VecRestoreArrayRead");
     solution.reinit(n);
     for (types::global_dof_index i = 0; i < n; ++i) solution[i] = gathered[i];
-    return iterative ? static_cast<int>(its) : 0;
+    return its;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Distributed-mesh backend (FlumeMesh::distributed()): each rank assembles its own cells into the
+// rows it owns of the unconstrained A and of Ac (the Dirichlet rows and columns of the surface dofs
+// replaced by the identity, masked cell by cell), distributed PETSc matrices on the DoFHandler's
+// partition; the same KSP as the replicated backend. The caller's dealii::Vector objects (global
+// length) hold this rank's relevant entries only: owned entries for the loads f, relevant
+// (owned + ghost) entries for phi, enough to evaluate phi on this rank's cells.
+
+struct LaplaceSolver::Distributed
+{
+  MPI_Comm comm = MPI_COMM_WORLD;
+  const FlumeMesh &mesh;
+  IndexSet owned, relevant;
+  types::global_dof_index begin = 0, end = 0;
+  std::vector<types::global_dof_index> relevant_list;
+  std::vector<std::pair<std::size_t, types::global_dof_index>> owned_surface; // (column, dof)
+  std::vector<bool> is_surface;
+  PETScWrappers::MPI::SparseMatrix A, Ac;
+  PETScWrappers::MPI::Vector g, rhs, x, work, ghosted;
+  PetscKsp ksp;
+  std::vector<double> values;
+
+  Distributed(const FlumeMesh &m, LinearSolverType type, unsigned int interval)
+    : mesh(m), ksp(MPI_COMM_WORLD, type, interval)
+  {
+    const auto &dof = mesh.dof_handler();
+    owned = dof.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof, relevant);
+    if (owned.n_intervals() > 1) throw std::logic_error("distributed Laplace solver: owned dofs not contiguous");
+    begin = owned.n_elements() ? *owned.begin() : 0;
+    end = begin + owned.n_elements();
+    for (auto d : relevant) relevant_list.push_back(d);
+    is_surface.assign(dof.n_dofs(), false);
+    const auto &surf = mesh.surface_dofs();
+    for (std::size_t k = 0; k < surf.size(); ++k)
+      if (surf[k] != numbers::invalid_dof_index)
+        {
+          is_surface[surf[k]] = true;
+          if (owned.is_element(surf[k])) owned_surface.emplace_back(k, surf[k]);
+        }
+    DynamicSparsityPattern dsp(relevant);
+    DoFTools::make_sparsity_pattern(dof, dsp);
+    SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+    A.reinit(owned, owned, dsp, comm);
+    Ac.reinit(owned, owned, dsp, comm);
+    IndexSet ghosts = relevant;
+    ghosts.subtract_set(owned);
+    for (auto *v : {&g, &rhs, &x, &work}) v->reinit(owned, comm);
+    ghosted.reinit(owned, ghosts, comm);
+  }
+
+  /// A and Ac on this rank's cells (one thread: the ranks are the parallelism).
+  void assemble(StiffnessScratch scratch)
+  {
+    A = 0;
+    Ac = 0;
+    StiffnessCopy copy;
+    FullMatrix<double> masked;
+    double bad_x = std::numeric_limits<double>::quiet_NaN();
+    for (const auto &cell : mesh.dof_handler().active_cell_iterators())
+      {
+        if (!cell->is_locally_owned()) continue;
+        cell_stiffness(cell, scratch, copy);
+        if (!std::isnan(copy.bad_x)) bad_x = copy.bad_x;
+        A.add(copy.dofs, copy.local);
+        masked = copy.local;
+        for (unsigned int i = 0; i < copy.dofs.size(); ++i)
+          for (unsigned int j = 0; j < copy.dofs.size(); ++j)
+            if (is_surface[copy.dofs[i]] || is_surface[copy.dofs[j]]) masked(i, j) = 0;
+        Ac.add(copy.dofs, masked);
+      }
+    for (const auto &[k, d] : owned_surface) Ac.add(d, d, 1.0);
+    A.compress(VectorOperation::add);
+    Ac.compress(VectorOperation::add);
+    // Every rank learns of a folded cell anywhere, so that all stop together.
+    const double worst = Utilities::MPI::max(std::isnan(bad_x) ? -1e300 : bad_x, comm);
+    if (worst > -1e300) throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(worst) + " m");
+  }
+
+  /// p <- the owned entries of v.
+  void to_petsc(const Vector<double> &v, PETScWrappers::MPI::Vector &p) const
+  {
+    PetscScalar *a;
+    petsc_check(VecGetArray(p, &a), "VecGetArray");
+    for (auto i = begin; i < end; ++i) a[i - begin] = v[i];
+    petsc_check(VecRestoreArray(p, &a), "VecRestoreArray");
+  }
+
+  /// f: the Neumann load summed over the ranks' cells, owned entries only.
+  void finish_load(Vector<double> &f)
+  {
+    std::vector<PetscScalar> add;
+    std::vector<types::global_dof_index> idx;
+    for (auto d : relevant_list)
+      if (f[d] != 0) idx.push_back(d), add.push_back(f[d]);
+    work = 0;
+    work.add(idx, add);
+    work.compress(VectorOperation::add);
+    f = 0;
+    const PetscScalar *a;
+    petsc_check(VecGetArrayRead(work, &a), "VecGetArrayRead");
+    for (auto i = begin; i < end; ++i) f[i] = a[i - begin];
+    petsc_check(VecRestoreArrayRead(work, &a), "VecRestoreArrayRead");
+  }
+
+  /// phi with the surface values and the load f (owned entries); phi: relevant entries. The
+  /// iterations of CG (0 for a direct solve).
+  int solve(const std::vector<double> &surface_values, const Vector<double> &f, Vector<double> &phi)
+  {
+    g = 0;
+    for (const auto &[k, d] : owned_surface) g(d) = surface_values[k];
+    g.compress(VectorOperation::insert);
+    A.vmult(rhs, g);
+    to_petsc(f, work);
+    rhs.sadd(-1.0, 1.0, work); // rhs = f - A g
+    for (const auto &[k, d] : owned_surface) rhs(d) = 0;
+    rhs.compress(VectorOperation::insert);
+    int its = 0;
+    if (rhs.l2_norm() == 0)
+      x = 0; // exact: no Neumann load and phi~ = 0
+    else
+      {
+        // Warm start (CG): the previous solution's interior part.
+        if (ksp.iterative && phi.size() == mesh.dof_handler().n_dofs())
+          {
+            to_petsc(phi, x);
+            for (const auto &[k, d] : owned_surface) x(d) = 0;
+            x.compress(VectorOperation::insert);
+          }
+        else
+          x = 0;
+        its = ksp.solve(rhs, x);
+      }
+    x += g;
+    ghosted = x;
+    values.resize(relevant_list.size());
+    ghosted.extract_subvector_to(relevant_list, values);
+    phi.reinit(mesh.dof_handler().n_dofs());
+    for (std::size_t i = 0; i < relevant_list.size(); ++i) phi[relevant_list[i]] = values[i];
+    return its;
+  }
+
+  /// r_Gamma = (A phi - f) on the surface, whole on every rank (each column summed from its owner).
+  void surface_flux(const Vector<double> &phi, const Vector<double> &f, std::vector<double> &r)
+  {
+    to_petsc(phi, x);
+    A.vmult(work, x);
+    r.assign(mesh.surface_dofs().size(), 0.0);
+    const PetscScalar *a;
+    petsc_check(VecGetArrayRead(work, &a), "VecGetArrayRead");
+    for (const auto &[k, d] : owned_surface) r[k] = a[d - begin] - f[d];
+    petsc_check(VecRestoreArrayRead(work, &a), "VecRestoreArrayRead");
+    Utilities::MPI::sum(r, comm, r);
+  }
+
+  double dirichlet_energy(const Vector<double> &phi)
+  {
+    to_petsc(phi, x);
+    return A.matrix_norm_square(x);
   }
 };
 
@@ -332,6 +544,13 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
                              LinearSolverType solver)
   : mesh_(mesh), n_q_(quadrature_points), refactorization_interval_(std::max(1u, refactorization_interval))
 {
+  if (mesh.distributed())
+    {
+      if (solver != LinearSolverType::mumps && solver != LinearSolverType::amg)
+        throw std::invalid_argument("a distributed mesh needs FNPT/Mesh/Linear solver = mumps or amg");
+      distributed_ = std::make_unique<Distributed>(mesh, solver, refactorization_interval_);
+      return;
+    }
   DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
   DoFTools::make_sparsity_pattern(mesh.dof_handler(), dsp);
   sparsity_.copy_from(dsp);
@@ -362,30 +581,24 @@ void LaplaceSolver::assemble_and_factorize()
   auto t0 = std::chrono::steady_clock::now();
   const auto &fe = mesh_.fe();
   const QGauss<2> quadrature(n_q_);
-  const unsigned int dpc = fe.n_dofs_per_cell(), nq = quadrature.size();
+  if (distributed_)
+    {
+      distributed_->assemble(StiffnessScratch(mesh_.mapping(), fe, quadrature));
+      timings_.assembly += seconds_since(t0);
+      if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
+      else
+        {
+          factorization_current_ = false;
+          distributed_->ksp.set_operator(distributed_->Ac, false);
+        }
+      return;
+    }
   A_ = 0;
   // Stiffness matrix K_ij = int grad N_i . grad N_j on the current (mapped) geometry, cell by cell
   // on all threads (deal.II WorkStream; the colours share no dof, so the additions to A run in
   // parallel too). The cell cost is small (~2 us), hence the large chunks.
-  auto worker = [&](const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy) {
-    FEValues<2> &fev = scratch.fev;
-    fev.reinit(cell);
-    copy.local.reinit(dpc, dpc);
-    copy.dofs.resize(dpc);
-    copy.bad_x = std::numeric_limits<double>::quiet_NaN();
-    for (unsigned int q = 0; q < nq; ++q)
-      {
-        const double jxw = fev.JxW(q);
-        if (!(jxw > 0)) copy.bad_x = cell->center()[0];
-        for (unsigned int i = 0; i < dpc; ++i)
-          {
-            const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
-            for (unsigned int j = 0; j <= i; ++j) copy.local(i, j) += gi * fev.shape_grad(j, q);
-          }
-      }
-    for (unsigned int i = 0; i < dpc; ++i)
-      for (unsigned int j = i + 1; j < dpc; ++j) copy.local(i, j) = copy.local(j, i);
-    cell->get_dof_indices(copy.dofs);
+  auto worker = [](const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy) {
+    cell_stiffness(cell, scratch, copy);
   };
   std::atomic<bool> folded{false};
   std::atomic<double> folded_x{0.0};
@@ -425,7 +638,8 @@ void LaplaceSolver::assemble_and_factorize()
 void LaplaceSolver::factorize() const
 {
   const auto t0 = std::chrono::steady_clock::now();
-  if (petsc_) petsc_->load(Ac_, true);
+  if (distributed_) distributed_->ksp.set_operator(distributed_->Ac, true);
+  else if (petsc_) petsc_->load(Ac_, true);
   else if (cholmod_) cholmod_->factorize(Ac_);
   else umfpack_.initialize(Ac_);
   timings_.factorization += seconds_since(t0);
@@ -446,7 +660,7 @@ void LaplaceSolver::neumann_load(const std::function<double(double)> &wavemaker,
   std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
   for (const auto &cell : mesh_.dof_handler().active_cell_iterators())
     {
-      if (!cell->at_boundary()) continue;
+      if (!cell->is_locally_owned() || !cell->at_boundary()) continue;
       for (const unsigned int face : cell->face_indices())
         {
           if (!cell->face(face)->at_boundary()) continue;
@@ -464,6 +678,7 @@ void LaplaceSolver::neumann_load(const std::function<double(double)> &wavemaker,
             }
         }
     }
+  if (distributed_) distributed_->finish_load(f);
   timings_.assembly += seconds_since(t0);
 }
 
@@ -471,6 +686,18 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
                           Vector<double> &phi) const
 {
   auto t0 = std::chrono::steady_clock::now();
+  if (distributed_)
+    {
+      const int its = distributed_->solve(surface_values, f, phi);
+      if (its > 0)
+        {
+          ++timings_.cg_solves;
+          timings_.cg_iterations += its;
+        }
+      timings_.solve += seconds_since(t0);
+      ++timings_.solves;
+      return;
+    }
   const auto &surf = mesh_.surface_dofs();
   Vector<double> lift(n_dofs());
   for (std::size_t k = 0; k < surf.size(); ++k) lift[surf[k]] = surface_values[k];
@@ -552,6 +779,11 @@ void LaplaceSolver::solve(const std::vector<double> &surface_values, const Vecto
 
 void LaplaceSolver::surface_flux(const Vector<double> &phi, const Vector<double> &f, std::vector<double> &r) const
 {
+  if (distributed_)
+    {
+      distributed_->surface_flux(phi, f, r);
+      return;
+    }
   const auto &surf = mesh_.surface_dofs();
   r.resize(surf.size());
   for (std::size_t k = 0; k < surf.size(); ++k)
@@ -563,6 +795,9 @@ void LaplaceSolver::surface_flux(const Vector<double> &phi, const Vector<double>
     }
 }
 
-double LaplaceSolver::dirichlet_energy(const Vector<double> &phi) const { return A_.matrix_norm_square(phi); }
+double LaplaceSolver::dirichlet_energy(const Vector<double> &phi) const
+{
+  return distributed_ ? distributed_->dirichlet_energy(phi) : A_.matrix_norm_square(phi);
+}
 
 } // namespace hyflume::fnpt

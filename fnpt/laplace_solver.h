@@ -14,6 +14,12 @@
 // partition). The weak normal flux r = A phi - f restricted to the surface dofs,
 // r_i = int_Gamma N_i phi_n ds, is what the kinematic condition needs (design notes pitfall 6:
 // r must come from the unconstrained A).
+//
+// On a distributed mesh (FlumeMesh::distributed()) each rank assembles A and Ac on its own cells
+// into distributed PETSc matrices and solves with the same PETSc KSP; the dealii::Vector arguments
+// keep the global length but hold this rank's entries only (owned for the loads, owned and ghost
+// for phi), and surface_flux() and dirichlet_energy() return the global results on every rank.
+// All calls are collective.
 #pragma once
 
 #include "fnpt/flume_mesh.h"
@@ -94,6 +100,9 @@ private:
   // and numeric factor.
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
+  // Distributed-mesh backend (laplace_solver.cc): PETSc A and Ac assembled on this rank's cells.
+  struct Distributed;
+  std::unique_ptr<Distributed> distributed_;
   /// x <- Ac^-1 x with the current factorisation (CHOLMOD or UMFPACK).
   void direct_solve(dealii::Vector<double> &x) const;
 };

@@ -1,7 +1,8 @@
 // The MPI environment of the FNPT solver (fnpt/laplace_solver.cc holds the implementation, so
 // that this header stays free of MPI and deal.II). The PETSc linear solvers (MUMPS, BoomerAMG)
-// distribute the rows of the Laplace matrix over the ranks of `mpirun -np N hyflume run ...`;
-// everything else is replicated, and only rank 0 writes output.
+// distribute the rows of the Laplace matrix over the ranks of `mpirun -np N hyflume run ...`; with
+// FnptConfig::distributed_mesh the mesh and the assembly are distributed too (FlumeMesh). The free
+// surface is replicated, and only rank 0 writes output.
 #pragma once
 
 namespace hyflume::fnpt {

@@ -1,6 +1,7 @@
 #include "fnpt/wave_tank_impl.h"
 
 #include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/lac/lapack_full_matrix.h>
 
 #include <chrono>
@@ -259,9 +260,18 @@ PointSample NumericalWaveTank::Impl::sample(const std::vector<double> &eta_s, co
   s.below_bed = cp.below_bed;
   s.outside = cp.outside_x;
   const double xc = std::clamp(x, mesh.surface().x().front(), mesh.length());
-  double values[2];
+  double values[2] = {0, 0};
   Tensor<1, 2> grads[2];
-  mesh.evaluate(cp, eta_s, phi_s, phi_t_s, values, grads);
+  if (mesh.owns_cell(cp.cell)) mesh.evaluate(cp, eta_s, phi_s, phi_t_s, values, grads);
+  if (mesh.distributed())
+    {
+      // The rank that owns the cell evaluates, the others add zeros (every rank samples the same
+      // points in the same order: the call is collective).
+      double all[6] = {values[0], values[1], grads[0][0], grads[0][1], grads[1][0], grads[1][1]};
+      Utilities::MPI::sum(ArrayView<const double>(all, 6), MPI_COMM_WORLD, ArrayView<double>(all, 6));
+      values[0] = all[0], values[1] = all[1];
+      grads[0][0] = all[2], grads[0][1] = all[3], grads[1][0] = all[4], grads[1][1] = all[5];
+    }
   s.field.eta = mesh.surface().interpolate(eta_s, xc);
   s.eta_t = mesh.surface().interpolate(eta_t_s, xc);
   s.field.u = grads[0][0];
@@ -360,7 +370,21 @@ std::size_t NumericalWaveTank::steps() const { return impl_->steps; }
 double NumericalWaveTank::time_step() const { return impl_->dt; }
 std::size_t NumericalWaveTank::n_dofs() const { return impl_->laplace.n_dofs(); }
 std::size_t NumericalWaveTank::n_surface_nodes() const { return impl_->eta.size(); }
-std::size_t NumericalWaveTank::n_cells() const { return impl_->mesh.triangulation().n_active_cells(); }
+std::size_t NumericalWaveTank::n_cells() const { return impl_->mesh.triangulation().n_global_active_cells(); }
+std::vector<std::size_t> NumericalWaveTank::owned_cells_per_rank() const
+{
+  const auto &tria = impl_->mesh.triangulation();
+  if (!impl_->mesh.distributed()) return {tria.n_active_cells()};
+  std::size_t owned = 0;
+  for (const auto &cell : tria.active_cell_iterators()) owned += cell->is_locally_owned();
+  return Utilities::MPI::all_gather(MPI_COMM_WORLD, owned);
+}
+std::vector<std::size_t> NumericalWaveTank::held_cells_per_rank() const
+{
+  const auto &tria = impl_->mesh.triangulation();
+  if (!impl_->mesh.distributed()) return {tria.n_active_cells()};
+  return Utilities::MPI::all_gather(MPI_COMM_WORLD, std::size_t(tria.n_active_cells()));
+}
 const std::vector<double> &NumericalWaveTank::x() const { return impl_->mesh.surface().x(); }
 const std::vector<double> &NumericalWaveTank::eta() const { return impl_->eta; }
 const std::vector<double> &NumericalWaveTank::surface_potential() const { return impl_->phis; }

@@ -97,6 +97,10 @@ public:
   std::size_t n_dofs() const;
   std::size_t n_surface_nodes() const;
   std::size_t n_cells() const;
+  /// Cells each MPI rank owns (one entry, n_cells(), unless the mesh is distributed) and holds
+  /// (owned, ghost and, on a distributed mesh, artificial coarse cells). Collective.
+  std::vector<std::size_t> owned_cells_per_rank() const;
+  std::vector<std::size_t> held_cells_per_rank() const;
 
   // Surface nodes and state at time().
   const std::vector<double> &x() const;

@@ -24,6 +24,8 @@ add_subdirectory(fnpt)
 # Bad input: each case file under cli/bad_input is refused with exit code 2 and a message that
 # names the offending entry (tests/cli/bad_input_cases.txt: file|text the message must contain).
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.txt HYFLUME_BAD_CASES)
+# A new line in the list re-runs CMake, so the new case becomes a test without a fresh build tree.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_cases.txt)
 foreach(line IN LISTS HYFLUME_BAD_CASES)
   string(REPLACE "|" ";" parts "${line}")
   list(GET parts 0 name)
