@@ -277,9 +277,9 @@ struct LaplaceSolver::Petsc
 
 // ---------------------------------------------------------------------------------------------
 // Distributed-mesh backend (FlumeMesh::distributed()): each rank assembles its own cells into the
-// rows it owns of the unconstrained A and of Ac (the Dirichlet rows and columns of the surface dofs
-// replaced by the identity, masked cell by cell), distributed PETSc matrices on the DoFHandler's
-// partition; the same KSP as the replicated backend. The caller's dealii::Vector objects (global
+// unconstrained A, a distributed PETSc matrix on the DoFHandler's partition, and Ac is a copy of A
+// with the Dirichlet rows and columns of the surface dofs replaced by the identity; the same KSP as
+// the replicated backend. The caller's dealii::Vector objects (global
 // length) hold this rank's relevant entries only: owned entries for the loads f, relevant
 // (owned + ghost) entries for phi, enough to evaluate phi on this rank's cells.
 
@@ -291,7 +291,7 @@ struct LaplaceSolver::Distributed
   types::global_dof_index begin = 0, end = 0;
   std::vector<types::global_dof_index> relevant_list;
   std::vector<std::pair<std::size_t, types::global_dof_index>> owned_surface; // (column, dof)
-  std::vector<bool> is_surface;
+  std::vector<PetscInt> surface_rows; // the owned surface dofs
   PETScWrappers::MPI::SparseMatrix A, Ac;
   PETScWrappers::MPI::Vector g, rhs, x, work, ghosted;
   PetscKsp ksp;
@@ -307,13 +307,12 @@ struct LaplaceSolver::Distributed
     begin = owned.n_elements() ? *owned.begin() : 0;
     end = begin + owned.n_elements();
     for (auto d : relevant) relevant_list.push_back(d);
-    is_surface.assign(dof.n_dofs(), false);
     const auto &surf = mesh.surface_dofs();
     for (std::size_t k = 0; k < surf.size(); ++k)
-      if (surf[k] != numbers::invalid_dof_index)
+      if (surf[k] != numbers::invalid_dof_index && owned.is_element(surf[k]))
         {
-          is_surface[surf[k]] = true;
-          if (owned.is_element(surf[k])) owned_surface.emplace_back(k, surf[k]);
+          owned_surface.emplace_back(k, surf[k]);
+          surface_rows.push_back(static_cast<PetscInt>(surf[k]));
         }
     DynamicSparsityPattern dsp(relevant);
     DoFTools::make_sparsity_pattern(dof, dsp);
@@ -330,9 +329,7 @@ struct LaplaceSolver::Distributed
   void assemble(StiffnessScratch scratch)
   {
     A = 0;
-    Ac = 0;
     StiffnessCopy copy;
-    FullMatrix<double> masked;
     double bad_x = std::numeric_limits<double>::quiet_NaN();
     for (const auto &cell : mesh.dof_handler().active_cell_iterators())
       {
@@ -340,15 +337,14 @@ struct LaplaceSolver::Distributed
         cell_stiffness(cell, scratch, copy);
         if (!std::isnan(copy.bad_x)) bad_x = copy.bad_x;
         A.add(copy.dofs, copy.local);
-        masked = copy.local;
-        for (unsigned int i = 0; i < copy.dofs.size(); ++i)
-          for (unsigned int j = 0; j < copy.dofs.size(); ++j)
-            if (is_surface[copy.dofs[i]] || is_surface[copy.dofs[j]]) masked(i, j) = 0;
-        Ac.add(copy.dofs, masked);
       }
-    for (const auto &[k, d] : owned_surface) Ac.add(d, d, 1.0);
     A.compress(VectorOperation::add);
-    Ac.compress(VectorOperation::add);
+    // Ac: a copy of A (same pattern) with the Dirichlet rows and columns replaced by the identity
+    // (PETSc MatZeroRowsColumns, each rank naming its own surface rows).
+    petsc_check(MatCopy(A, Ac, SAME_NONZERO_PATTERN), "MatCopy");
+    petsc_check(MatZeroRowsColumns(Ac, static_cast<PetscInt>(surface_rows.size()), surface_rows.data(), 1.0,
+                                   nullptr, nullptr),
+                "MatZeroRowsColumns");
     // Every rank learns of a folded cell anywhere, so that all stop together.
     const double worst = Utilities::MPI::max(std::isnan(bad_x) ? -1e300 : bad_x, comm);
     if (worst > -1e300) throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(worst) + " m");

@@ -15,8 +15,9 @@
 // r_i = int_Gamma N_i phi_n ds, is what the kinematic condition needs (design notes pitfall 6:
 // r must come from the unconstrained A).
 //
-// On a distributed mesh (FlumeMesh::distributed()) each rank assembles A and Ac on its own cells
-// into distributed PETSc matrices and solves with the same PETSc KSP; the dealii::Vector arguments
+// On a distributed mesh (FlumeMesh::distributed()) each rank assembles A on its own cells into a
+// distributed PETSc matrix, Ac is its copy with the Dirichlet rows and columns replaced by the
+// identity, and the same PETSc KSP solves; the dealii::Vector arguments
 // keep the global length but hold this rank's entries only (owned for the loads, owned and ghost
 // for phi), and surface_flux() and dirichlet_energy() return the global results on every rank.
 // All calls are collective.
