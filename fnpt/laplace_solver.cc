@@ -326,7 +326,7 @@ struct LaplaceSolver::Distributed
   }
 
   /// A and Ac on this rank's cells (one thread: the ranks are the parallelism).
-  void assemble(StiffnessScratch scratch)
+  void assemble(StiffnessScratch &scratch)
   {
     A = 0;
     StiffnessCopy copy;
@@ -579,7 +579,8 @@ void LaplaceSolver::assemble_and_factorize()
   const QGauss<2> quadrature(n_q_);
   if (distributed_)
     {
-      distributed_->assemble(StiffnessScratch(mesh_.mapping(), fe, quadrature));
+      StiffnessScratch scratch(mesh_.mapping(), fe, quadrature);
+      distributed_->assemble(scratch);
       timings_.assembly += seconds_since(t0);
       if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
       else

@@ -53,10 +53,13 @@ void FieldSampler::sample(const double *x, const double *z, std::size_t n, doubl
       return;
     }
   const double s = std::clamp((t - t0) / h, 0.0, 1.0);
+  // Both frames for all points at once (one collective call each on a distributed mesh).
+  std::vector<PointSample> at0(n), at1(n);
+  tank_.sample(*previous_, x, z, n, at0.data());
+  tank_.sample(*latest_, x, z, n, at1.data());
   for (std::size_t i = 0; i < n; ++i)
     {
-      const PointSample a = tank_.sample(*previous_, x[i], z[i]);
-      const PointSample b = tank_.sample(*latest_, x[i], z[i]);
+      const PointSample &a = at0[i], &b = at1[i];
       PointSample &r = out[i];
       r.field.eta = hermite(a.field.eta, a.eta_t, b.field.eta, b.eta_t, h, s);
       r.eta_t = (1 - s) * a.eta_t + s * b.eta_t;

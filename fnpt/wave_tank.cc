@@ -250,39 +250,50 @@ void NumericalWaveTank::Impl::ensure_phi_t()
   phi_t_current = true;
 }
 
-PointSample NumericalWaveTank::Impl::sample(const std::vector<double> &eta_s, const std::vector<double> &eta_t_s,
-                                            const Vector<double> &phi_s, const Vector<double> &phi_t_s,
-                                            double a_tank, double x, double z) const
+void NumericalWaveTank::Impl::sample(const std::vector<double> &eta_s, const std::vector<double> &eta_t_s,
+                                     const Vector<double> &phi_s, const Vector<double> &phi_t_s, double a_tank,
+                                     const double *x, const double *z, std::size_t n, PointSample *out) const
 {
-  PointSample s;
-  const CellPoint cp = mesh.locate(x, z, eta_s);
-  s.above_surface = cp.above_surface;
-  s.below_bed = cp.below_bed;
-  s.outside = cp.outside_x;
-  const double xc = std::clamp(x, mesh.surface().x().front(), mesh.length());
-  double values[2] = {0, 0};
-  Tensor<1, 2> grads[2];
-  if (mesh.owns_cell(cp.cell)) mesh.evaluate(cp, eta_s, phi_s, phi_t_s, values, grads);
-  if (mesh.distributed())
+  // Per point: phi, phi_t and their gradients, evaluated where the point's cell is owned (every
+  // cell here, unless the mesh is distributed).
+  std::vector<double> raw(6 * n, 0.0);
+  std::vector<CellPoint> cps(n);
+  for (std::size_t i = 0; i < n; ++i)
     {
-      // The rank that owns the cell evaluates, the others add zeros (every rank samples the same
-      // points in the same order: the call is collective).
-      double all[6] = {values[0], values[1], grads[0][0], grads[0][1], grads[1][0], grads[1][1]};
-      Utilities::MPI::sum(ArrayView<const double>(all, 6), MPI_COMM_WORLD, ArrayView<double>(all, 6));
-      values[0] = all[0], values[1] = all[1];
-      grads[0][0] = all[2], grads[0][1] = all[3], grads[1][0] = all[4], grads[1][1] = all[5];
+      cps[i] = mesh.locate(x[i], z[i], eta_s);
+      if (!mesh.owns_cell(cps[i].cell)) continue;
+      double values[2];
+      Tensor<1, 2> grads[2];
+      mesh.evaluate(cps[i], eta_s, phi_s, phi_t_s, values, grads);
+      double *r = &raw[6 * i];
+      r[0] = values[0], r[1] = values[1];
+      r[2] = grads[0][0], r[3] = grads[0][1], r[4] = grads[1][0], r[5] = grads[1][1];
     }
-  s.field.eta = mesh.surface().interpolate(eta_s, xc);
-  s.eta_t = mesh.surface().interpolate(eta_t_s, xc);
-  s.field.u = grads[0][0];
-  s.field.w = grads[0][1];
-  s.field.ut = grads[1][0];
-  s.field.wt = grads[1][1];
-  const double zc = std::min(z, s.field.eta);
-  s.field.p = cp.above_surface ? 0.0
-                               : -cfg.density * (values[1] + 0.5 * grads[0].norm_square() + cfg.gravity * zc +
-                                                 a_tank * xc);
-  return s;
+  // Distributed mesh: the owners' values, others' zeros, summed in one reduction for the batch
+  // (every rank samples the same points in the same order: the call is collective).
+  if (mesh.distributed() && n > 0)
+    Utilities::MPI::sum(ArrayView<const double>(raw), MPI_COMM_WORLD, ArrayView<double>(raw));
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      const CellPoint &cp = cps[i];
+      const double *r = &raw[6 * i];
+      PointSample &s = out[i];
+      s = PointSample();
+      s.above_surface = cp.above_surface;
+      s.below_bed = cp.below_bed;
+      s.outside = cp.outside_x;
+      const double xc = std::clamp(x[i], mesh.surface().x().front(), mesh.length());
+      s.field.eta = mesh.surface().interpolate(eta_s, xc);
+      s.eta_t = mesh.surface().interpolate(eta_t_s, xc);
+      s.field.u = r[2];
+      s.field.w = r[3];
+      s.field.ut = r[4];
+      s.field.wt = r[5];
+      const double zc = std::min(z[i], s.field.eta);
+      s.field.p = cp.above_surface ? 0.0
+                                   : -cfg.density * (r[1] + 0.5 * (r[2] * r[2] + r[3] * r[3]) + cfg.gravity * zc +
+                                                     a_tank * xc);
+    }
 }
 
 // ------------------------------------------------------------------------------------------
@@ -447,7 +458,9 @@ PointSample NumericalWaveTank::sample(double x, double z) const
 {
   Impl &d = *impl_;
   d.ensure_phi_t();
-  return d.sample(d.eta, d.eta_t, d.phi, d.phi_t, d.tank_acceleration, x, z);
+  PointSample s;
+  d.sample(d.eta, d.eta_t, d.phi, d.phi_t, d.tank_acceleration, &x, &z, 1, &s);
+  return s;
 }
 
 std::shared_ptr<const FieldFrame> NumericalWaveTank::capture_frame() const
@@ -468,13 +481,15 @@ double NumericalWaveTank::frame_time(const FieldFrame &frame) { return frame.tim
 
 PointSample NumericalWaveTank::sample(const FieldFrame &fr, double x, double z) const
 {
-  return impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, x, z);
+  PointSample s;
+  impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, &x, &z, 1, &s);
+  return s;
 }
 
 void NumericalWaveTank::sample(const FieldFrame &fr, const double *x, const double *z, std::size_t n,
                                PointSample *out) const
 {
-  for (std::size_t i = 0; i < n; ++i) out[i] = impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, x[i], z[i]);
+  impl_->sample(fr.eta, fr.eta_t, fr.phi, fr.phi_t, fr.tank_acceleration, x, z, n, out);
 }
 
 std::vector<double> NumericalWaveTank::dtn_eigenvalues() const

@@ -62,9 +62,10 @@ struct NumericalWaveTank::Impl
   void ensure_phi_t();
   double tank_acceleration_at(double time) const;
   [[noreturn]] void fail(const std::string &what, double x) const;
-  PointSample sample(const std::vector<double> &eta_s, const std::vector<double> &eta_t_s,
-                     const dealii::Vector<double> &phi_s, const dealii::Vector<double> &phi_t_s,
-                     double a_tank, double x, double z) const;
+  /// Samples n points of a state; collective on a distributed mesh (one reduction per call).
+  void sample(const std::vector<double> &eta_s, const std::vector<double> &eta_t_s,
+              const dealii::Vector<double> &phi_s, const dealii::Vector<double> &phi_t_s, double a_tank,
+              const double *x, const double *z, std::size_t n, PointSample *out) const;
 };
 
 } // namespace hyflume::fnpt
