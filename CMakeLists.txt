@@ -37,11 +37,12 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(MPI REQUIRED COMPONENTS C)
 
 # Flags for the hot numerical code (sph/, waves/).
-add_library(hyflume_fast_flags INTERFACE)
-target_compile_options(hyflume_fast_flags INTERFACE
+set(HYFLUME_FAST_FLAGS
   $<$<CONFIG:Release>:-O3 -fno-math-errno -fno-trapping-math>
   $<$<BOOL:${HYFLUME_NATIVE}>:-march=native>
   -Wall -Wextra)
+add_library(hyflume_fast_flags INTERFACE)
+target_compile_options(hyflume_fast_flags INTERFACE ${HYFLUME_FAST_FLAGS})
 
 # Targets that include deal.II headers call this: include paths, definitions and the optimised
 # deal.II library (what deal_ii_setup_target() does, in the keyword form of target_link_libraries).

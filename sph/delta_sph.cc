@@ -153,19 +153,26 @@ ShiftingTerm shifting_term(ParticleSet &ps, const Kernel &K, double dp)
   return ShiftingTerm{ps.lambda.data(), ps.shift_x.data(), ps.shift_z.data(),
                       1.0 / K.W(dp)};
 }
-MomentumTerm momentum_term(ParticleSet &ps, const SphConfig &c, double h)
+template <bool laminar>
+MomentumTerm<laminar> momentum_term(ParticleSet &ps, const SphConfig &c, double h)
 {
-  return MomentumTerm{ps.rho.data(), ps.fluid.data(), ps.prho2.data(),
-                      ps.prho2_push.data(), ps.u.data(), ps.w.data(), ps.uv.data(), ps.wv.data(),
-                      ps.ax.data(), ps.az.data(), ps.xsph_u.data(), ps.xsph_w.data(), h,
-                      c.sound_speed, c.alpha, c.beta, c.kinematic_viscosity, c.xsph_epsilon,
-                      c.gravity};
+  return MomentumTerm<laminar>{ps.rho.data(), ps.prho2.data(), ps.prho2_push.data(), ps.u.data(),
+                               ps.w.data(), ps.uv.data(), ps.wv.data(), ps.ax.data(), ps.az.data(),
+                               ps.xsph_u.data(), ps.xsph_w.data(), h, c.sound_speed, c.alpha, c.beta,
+                               c.kinematic_viscosity, c.xsph_epsilon, c.gravity};
 }
 ContinuityTerm continuity_term(ParticleSet &ps, const SphConfig &c, double h)
 {
-  return ContinuityTerm{ps.rho.data(), ps.fluid.data(), ps.u.data(),
-                        ps.w.data(), ps.gx.data(), ps.gz.data(), ps.drho.data(),
-                        c.delta * h * c.sound_speed};
+  return ContinuityTerm{ps.rho.data(), ps.u.data(), ps.w.data(), ps.gx.data(), ps.gz.data(),
+                        ps.drho.data(), c.delta * h * c.sound_speed};
+}
+
+/// Calls f(momentum term) with the laminar viscous term compiled in or out.
+template <class F>
+std::size_t with_momentum(ParticleSet &ps, const SphConfig &c, double h, F &&f)
+{
+  if (c.kinematic_viscosity > 0) return f(momentum_term<true>(ps, c, h));
+  return f(momentum_term<false>(ps, c, h));
 }
 } // namespace
 
@@ -173,34 +180,38 @@ std::size_t DeltaSphScheme::density_gradient(ParticleSet &ps, const CellGrid &gr
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
     if (config_.shifting)
-      return for_each_fluid_pair(ps, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp));
-    return for_each_fluid_pair(ps, grid, K, gradient_term(ps));
+      return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp));
+    return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps));
   });
 }
 
 std::size_t DeltaSphScheme::density_gradient_and_momentum(ParticleSet &ps, const CellGrid &grid) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    if (config_.shifting)
-      return for_each_fluid_pair(ps, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp),
-                                 momentum_term(ps, config_, h_));
-    if (config_.delta > 0)
-      return for_each_fluid_pair(ps, grid, K, gradient_term(ps), momentum_term(ps, config_, h_));
-    return for_each_fluid_pair(ps, grid, K, momentum_term(ps, config_, h_));
+    return with_momentum(ps, config_, h_, [&](const auto &momentum) {
+      if (config_.shifting)
+        return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp),
+                                   momentum);
+      if (config_.delta > 0)
+        return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), momentum);
+      return for_each_fluid_pair(ps, ps.records, grid, K, momentum);
+    });
   });
 }
 
 std::size_t DeltaSphScheme::momentum_and_continuity(ParticleSet &ps, const CellGrid &grid) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    return for_each_fluid_pair(ps, grid, K, momentum_term(ps, config_, h_), continuity_term(ps, config_, h_));
+    return with_momentum(ps, config_, h_, [&](const auto &momentum) {
+      return for_each_fluid_pair(ps, ps.records, grid, K, momentum, continuity_term(ps, config_, h_));
+    });
   });
 }
 
 std::size_t DeltaSphScheme::continuity(ParticleSet &ps, const CellGrid &grid) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    return for_each_fluid_pair(ps, grid, K, continuity_term(ps, config_, h_));
+    return for_each_fluid_pair(ps, ps.records, grid, K, continuity_term(ps, config_, h_));
   });
 }
 

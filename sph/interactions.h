@@ -7,8 +7,10 @@
 // contiguous block (computed once for all terms), then hands the block to each term, whose loop
 // over it is branch-free and vectorised (`omp simd` reductions). The candidates come straight from
 // the rows of cells around the particle (contiguous in the cell-sorted arrays, filtered by
-// select_within); no per-particle list is built or stored. The sweep is a gather (each particle
-// sums over its own neighbours, no atomics) parallelised with OpenMP.
+// select_within); no per-particle list is built or stored. With AVX-512 the neighbours' fields
+// come from per-particle 64-byte records, one cache-line load per neighbour and an in-register
+// transpose instead of one gather per field. The sweep is a gather (each particle sums over its
+// own neighbours, no atomics) parallelised with OpenMP.
 // Everything is inlined: no virtual call or std::function runs per pair.
 //
 // Notation (seed thesis ch. 3): r_ij = r_i - r_j, grad_i W_ij = F(r) r_ij, V_j = m_j / rho_j.
@@ -18,58 +20,173 @@
 #include "sph/particles.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 namespace hyflume::sph {
 
-/// The neighbours of one particle inside the kernel support, as contiguous arrays: index, pair
-/// geometry, kernel values and the neighbour's volume and density, computed once and shared by all
-/// terms of a sweep.
+#if defined(__AVX512F__)
+/// With AVX-512 the sweeps copy every field the terms read of a neighbour into the pair block
+/// (from the neighbour records, below), and the terms read slot k. Without it, gathers cost less
+/// than the copy (measured with SSE2 and AVX2 on this machine): the terms read the neighbour's
+/// fields from the particle arrays at index j.
+#define HYFLUME_NEIGHBOUR_RECORDS 1
+#define HYFLUME_NEIGHBOUR_INDEX(k, j) (k)
+#else
+#define HYFLUME_NEIGHBOUR_RECORDS 0
+#define HYFLUME_NEIGHBOUR_INDEX(k, j) (j)
+#endif
+/// Doubles per vector register of the build (the pair blocks are padded to whole vectors).
+#if defined(__AVX512F__)
+inline constexpr std::size_t vector_doubles = 8; // also the 8 lines of a record transpose
+#elif defined(__AVX__)
+inline constexpr std::size_t vector_doubles = 4;
+#else
+inline constexpr std::size_t vector_doubles = 2;
+#endif
+
+/// Neighbour fields a term may read besides position, volume, density and kind (bit mask).
+enum NeighbourField : unsigned {
+  nf_velocity = 1,  ///< u, w
+  nf_prho2 = 2,     ///< p/rho^2
+  nf_uv = 4,        ///< uv, wv (laminar viscous velocity)
+  nf_wv = 8,
+  nf_gx = 16,       ///< renormalised density gradient
+  nf_gz = 32,
+};
+/// Fields with a place of their own in a neighbour record's two free slots, in the order they
+/// claim them.
+inline constexpr NeighbourField optional_fields[] = {nf_prho2, nf_uv, nf_wv, nf_gx, nf_gz};
+inline constexpr int n_optional_fields = 5;
+
+/// The neighbours of one particle inside the kernel support: index, pair geometry, kernel values,
+/// the neighbour's volume and density (computed or fetched once for all terms of a sweep), and
+/// where the terms find the neighbour's other fields: pointers read at HYFLUME_NEIGHBOUR_INDEX(k,
+/// j), into the block's own copies (records) or into the particle arrays.
 struct PairBlock
 {
   std::size_t n = 0;
   std::vector<std::uint32_t> j;
   std::vector<double> dx, dz, r2; // r_ij = r_i - r_j and |r_ij|^2
   std::vector<double> F, W;       // W'(r)/r and W(r)
-  std::vector<double> vol, rho;   // V_j and rho_j, gathered once for all terms (every term reads
-                                  // them: one gather instead of one per term)
+  std::vector<double> vol, rho;   // V_j and rho_j
+  const double *fluid = nullptr, *u = nullptr, *w = nullptr; // 1 (fluid) or 0 (wall); u_j
+  const double *opt[n_optional_fields] = {};                 // optional_fields
+  const double *field(NeighbourField f) const
+  {
+    for (int s = 0; s < n_optional_fields; ++s)
+      if (optional_fields[s] == f) return opt[s];
+    return nullptr;
+  }
+  // The block's copies of the neighbour fields (records) and r_j.
+  std::vector<double> xj_copy, zj_copy, fluid_copy, u_copy, w_copy, opt_copy[n_optional_fields];
   void reserve(std::size_t m)
   {
     if (j.size() >= m) return;
     j.resize(m);
     for (auto *v : {&dx, &dz, &r2, &F, &W, &vol, &rho}) v->resize(m);
+    if (HYFLUME_NEIGHBOUR_RECORDS)
+      {
+        for (auto *v : {&xj_copy, &zj_copy, &fluid_copy, &u_copy, &w_copy}) v->resize(m);
+        for (auto &v : opt_copy) v.resize(m);
+      }
   }
 };
 
-/// Loop over the pairs of block b with j the neighbour and k its slot, vectorised with the given
-/// OpenMP reduction clause.
+/// Loop over the pairs of block b, vectorised with the given OpenMP reduction clause: k is the
+/// slot in the block, m = HYFLUME_NEIGHBOUR_INDEX(k, j) where the neighbour's own fields are read.
 #define HYFLUME_FOR_EACH_PAIR(b, REDUCTION, ...)                                           \
   {                                                                                        \
-    const std::uint32_t *jj_ = (b).j.data();                                               \
+    [[maybe_unused]] const std::uint32_t *jj_ = (b).j.data();                              \
     const std::size_t n_ = (b).n;                                                          \
     _Pragma(REDUCTION) for (std::size_t k = 0; k < n_; ++k)                                \
     {                                                                                      \
-      [[maybe_unused]] const std::uint32_t j = jj_[k];                                     \
+      [[maybe_unused]] const auto m = HYFLUME_NEIGHBOUR_INDEX(k, static_cast<std::int32_t>(jj_[k])); \
       __VA_ARGS__                                                                          \
     }                                                                                      \
   }
 
+namespace detail {
+#if defined(__AVX512F__)
+/// In-register transpose of 8 rows of 8 doubles (row l becomes lane l of every output).
+inline void transpose8x8(__m512d r[8])
+{
+  const __m512d t0 = _mm512_shuffle_pd(r[0], r[1], 0x00), t1 = _mm512_shuffle_pd(r[0], r[1], 0xFF);
+  const __m512d t2 = _mm512_shuffle_pd(r[2], r[3], 0x00), t3 = _mm512_shuffle_pd(r[2], r[3], 0xFF);
+  const __m512d t4 = _mm512_shuffle_pd(r[4], r[5], 0x00), t5 = _mm512_shuffle_pd(r[4], r[5], 0xFF);
+  const __m512d t6 = _mm512_shuffle_pd(r[6], r[7], 0x00), t7 = _mm512_shuffle_pd(r[6], r[7], 0xFF);
+  const __m512i i0 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), i1 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512d u0 = _mm512_permutex2var_pd(t0, i0, t2), u1 = _mm512_permutex2var_pd(t1, i0, t3);
+  const __m512d u2 = _mm512_permutex2var_pd(t0, i1, t2), u3 = _mm512_permutex2var_pd(t1, i1, t3);
+  const __m512d u4 = _mm512_permutex2var_pd(t4, i0, t6), u5 = _mm512_permutex2var_pd(t5, i0, t7);
+  const __m512d u6 = _mm512_permutex2var_pd(t4, i1, t6), u7 = _mm512_permutex2var_pd(t5, i1, t7);
+  const __m512i k0 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), k1 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  r[0] = _mm512_permutex2var_pd(u0, k0, u4);
+  r[1] = _mm512_permutex2var_pd(u1, k0, u5);
+  r[2] = _mm512_permutex2var_pd(u2, k0, u6);
+  r[3] = _mm512_permutex2var_pd(u3, k0, u7);
+  r[4] = _mm512_permutex2var_pd(u0, k1, u4);
+  r[5] = _mm512_permutex2var_pd(u1, k1, u5);
+  r[6] = _mm512_permutex2var_pd(u2, k1, u6);
+  r[7] = _mm512_permutex2var_pd(u3, k1, u7);
+}
+#endif
+} // namespace detail
+
 /// Returns the number of particle-neighbour interactions evaluated (pairs inside the support).
 /// `grid` must hold the current particle order (CellGrid::index_sorted) with cells at least
 /// (support radius + twice the largest displacement since the sort)/reach wide.
+///
+/// Neighbour fields travel in records: before the sweep every particle's x, z, +-V (negative for a
+/// wall particle), rho, u, w and the first two optional fields the terms need are written to one
+/// 64-byte line (ps.records). The block then loads each neighbour's line at once and transposes 8
+/// lines in registers, instead of one 8-wide gather per field (measured 2.2 times cheaper for 8
+/// fields on this machine); the remaining optional fields are gathered. Without AVX-512 every
+/// field is gathered from its array (no records).
 template <class Kernel, class... Terms>
-std::size_t for_each_fluid_pair(const ParticleSet &ps, const CellGrid &grid, const Kernel &kernel_ref,
-                                const Terms &...terms)
+std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records, const CellGrid &grid,
+                                const Kernel &kernel_ref, const Terms &...terms)
 {
   std::size_t interactions = 0;
   constexpr bool need_W = (Terms::needs_kernel_value || ...);
+  constexpr unsigned need = (Terms::neighbour_fields | ... | 0u);
+  constexpr bool use_records = HYFLUME_NEIGHBOUR_RECORDS;
+  // Optional fields in record slots 6 and 7 (index into optional_fields, -1: none), the rest gathered.
+  constexpr auto slots = [] {
+    std::array<int, 2> sl{-1, -1};
+    int used = 0;
+    for (int f = 0; f < n_optional_fields && used < 2 && use_records; ++f)
+      if (need & optional_fields[f]) sl[used++] = f;
+    return sl;
+  }();
   const Kernel kernel = kernel_ref; // a local copy: its constants stay in registers
   const double R2 = kernel.radius * kernel.radius;
   const std::size_t n = ps.size();
   const double *x = ps.x.data(), *z = ps.z.data(), *vol = ps.vol.data(), *rho = ps.rho.data();
   const ParticleKind *kind = ps.kind.data();
+  const double *optional_source[n_optional_fields] = {ps.prho2.data(), ps.uv.data(), ps.wv.data(),
+                                                      ps.gx.data(), ps.gz.data()};
+  [[maybe_unused]] double *rec = nullptr;
+  if constexpr (use_records)
+    {
+      records.resize(n);
+      rec = records.data();
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          double *line = rec + NeighbourRecords::width * i;
+          line[0] = x[i];
+          line[1] = z[i];
+          line[2] = kind[i] == ParticleKind::fluid ? vol[i] : -vol[i];
+          line[3] = rho[i];
+          line[4] = ps.u[i];
+          line[5] = ps.w[i];
+          line[6] = slots[0] >= 0 ? optional_source[slots[0]][i] : 0.0;
+          line[7] = slots[1] >= 0 ? optional_source[slots[1]][i] : 0.0;
+        }
+    }
 
 #pragma omp parallel reduction(+ : interactions)
   {
@@ -85,15 +202,70 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, const CellGrid &grid, con
           if (c + (hi - lo) + 8 > b.j.size()) b.reserve(2 * (c + (hi - lo) + 8));
           c = select_within(x, z, lo, hi, xi, zi, R2, static_cast<std::uint32_t>(i), b.j.data(), c);
         });
-        b.n = c;
         interactions += c;
+        // Pad the block to whole vectors with the particle itself: r_ii = 0 and u_i - u_i = 0, so
+        // every term adds exact zeros there, and no loop has a scalar remainder.
+        const std::size_t padded = (c + vector_doubles - 1) & ~(vector_doubles - 1);
+        for (std::size_t k = c; k < padded; ++k) b.j[k] = static_cast<std::uint32_t>(i);
+        c = padded;
+        b.n = c;
         const std::uint32_t *bj = b.j.data();
         double *bdx = b.dx.data(), *bdz = b.dz.data(), *br2 = b.r2.data(), *bF = b.F.data(), *bW = b.W.data();
         double *bvol = b.vol.data(), *brho = b.rho.data();
+#if HYFLUME_NEIGHBOUR_RECORDS
+        {
+          double *bxj = b.xj_copy.data(), *bzj = b.zj_copy.data(), *bfl = b.fluid_copy.data();
+          double *out[8] = {bxj, bzj, bvol, brho, b.u_copy.data(), b.w_copy.data(),
+                            slots[0] >= 0 ? b.opt_copy[slots[0]].data() : bdx,
+                            slots[1] >= 0 ? b.opt_copy[slots[1]].data() : bdz};
+          for (std::size_t k = 0; k < c; k += 8)
+            {
+              __m512d r[8];
+#pragma GCC unroll 8
+              for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(rec + NeighbourRecords::width * bj[k + l]);
+              detail::transpose8x8(r);
+#pragma GCC unroll 8
+              for (int s = 0; s < 8; ++s) _mm512_storeu_pd(out[s] + k, r[s]);
+            }
+          b.fluid = bfl;
+          b.u = b.u_copy.data();
+          b.w = b.w_copy.data();
+          for (int f = 0; f < n_optional_fields; ++f)
+            {
+              b.opt[f] = b.opt_copy[f].data();
+              if ((need & optional_fields[f]) && f != slots[0] && f != slots[1])
+                {
+                  const double *src = optional_source[f];
+                  double *dst = b.opt_copy[f].data();
+#pragma omp simd
+                  for (std::size_t k = 0; k < c; ++k) dst[k] = src[static_cast<std::int32_t>(bj[k])];
+                }
+            }
+#pragma omp simd
+          for (std::size_t k = 0; k < c; ++k)
+            {
+              const double dx = xi - bxj[k], dz = zi - bzj[k], r2 = dx * dx + dz * dz;
+              bdx[k] = dx;
+              bdz[k] = dz;
+              br2[k] = r2;
+              // The record's signed volume: negative for a wall particle.
+              const double v = bvol[k];
+              bfl[k] = v > 0.0 ? 1.0 : 0.0;
+              bvol[k] = std::abs(v);
+              const double r = std::sqrt(r2);
+              bF[k] = kernel.F_in(r);
+              if constexpr (need_W) bW[k] = kernel.W_in(r);
+            }
+        }
+#else
+        b.fluid = ps.fluid.data();
+        b.u = ps.u.data();
+        b.w = ps.w.data();
+        for (int f = 0; f < n_optional_fields; ++f) b.opt[f] = optional_source[f];
 #pragma omp simd
         for (std::size_t k = 0; k < c; ++k)
           {
-            const std::uint32_t j = bj[k];
+            const std::int32_t j = static_cast<std::int32_t>(bj[k]);
             const double dx = xi - x[j], dz = zi - z[j], r2 = dx * dx + dz * dz;
             bdx[k] = dx;
             bdz[k] = dz;
@@ -104,6 +276,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, const CellGrid &grid, con
             bF[k] = kernel.F_in(r);
             if constexpr (need_W) bW[k] = kernel.W_in(r);
           }
+#endif
         (terms.block(i, b), ...);
       }
   }
@@ -117,6 +290,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, const CellGrid &grid, con
 struct DensityGradientTerm
 {
   static constexpr bool needs_kernel_value = false;
+  static constexpr unsigned neighbour_fields = 0;
   const double *rho;
   double *gx, *gz, *lambda;
   void block(std::size_t i, const PairBlock &b) const
@@ -162,6 +336,7 @@ struct DensityGradientTerm
 struct ShiftingTerm
 {
   static constexpr bool needs_kernel_value = true;
+  static constexpr unsigned neighbour_fields = 0;
   static constexpr double surface_lambda = 0.9, splash_lambda = 0.4;
   const double *lambda;
   double *sx, *sz;
@@ -198,26 +373,20 @@ struct ShiftingTerm
 };
 
 /// Momentum equation (seed eq. 3.29): symmetric pressure gradient (eq. 3.14), Monaghan artificial
-/// viscosity (eq. 3.32), Morris et al. (1997) laminar viscosity (eq. 3.28), gravity, and the XSPH
-/// velocity correction (eq. 3.33). Uses the per-particle p/rho^2 prepared by the scheme; in a
-/// fluid-wall pair only positive pressures act (walls push and never pull), or a thin jet in
-/// tension would be sucked into the dummy layers.
+/// viscosity (eq. 3.32), Morris et al. (1997) laminar viscosity (eq. 3.28) when `laminar`, gravity,
+/// and the XSPH velocity correction (eq. 3.33). Uses the per-particle p/rho^2 prepared by the
+/// scheme; in a fluid-wall pair only positive pressures act (walls push and never pull), or a thin
+/// jet in tension would be sucked into the dummy layers.
+template <bool laminar>
 struct MomentumTerm
 {
   static constexpr bool needs_kernel_value = true; // for XSPH
+  static constexpr unsigned neighbour_fields = nf_velocity | nf_prho2 | (laminar ? nf_uv | nf_wv : 0u);
   // prho2: p/rho^2 of fluid particles, max(p, 0)/rho^2 of wall particles; prho2_push: max(p, 0)/rho^2.
-  const double *rho, *fluid, *prho2, *prho2_push, *u, *w, *uv, *wv;
+  const double *rho, *prho2, *prho2_push, *u, *w, *uv, *wv;
   double *ax, *az, *xu, *xw;
   double h, c0, alpha, beta, nu, xsph, gravity;
   void block(std::size_t i, const PairBlock &b) const
-  {
-    if (nu > 0)
-      block_impl<true>(i, b);
-    else
-      block_impl<false>(i, b);
-  }
-  template <bool laminar>
-  void block_impl(std::size_t i, const PairBlock &b) const
   {
     double sax = 0, saz = 0, sxu = 0, sxw = 0;
     const double ri = rho[i], ui = u[i], wi = w[i], uvi = uv[i], wvi = wv[i];
@@ -225,14 +394,16 @@ struct MomentumTerm
     const double eta2 = 0.01 * h * h, ac = alpha * c0;
     const double *DX = b.dx.data(), *DZ = b.dz.data(), *R2 = b.r2.data(), *F = b.F.data(),
                  *W = b.W.data();
-    const double *VOL = b.vol.data(), *RHO = b.rho.data();
+    const double *VOL = b.vol.data(), *RHO = b.rho.data(), *FL = b.fluid, *U = b.u, *WJ = b.w,
+                 *P = b.field(nf_prho2);
+    [[maybe_unused]] const double *UV = b.field(nf_uv), *WV = b.field(nf_wv);
     HYFLUME_FOR_EACH_PAIR(b, "omp simd reduction(+ : sax, saz, sxu, sxw)", {
-        const double fj = fluid[j], rj = RHO[k], mj = VOL[k] * rj;
+        const double fj = FL[m], rj = RHO[k], mj = VOL[k] * rj;
         const double dx = DX[k], dz = DZ[k], r2 = R2[k], Fk = F[k];
         // Fluid pair: p_i/rho_i^2 + p_j/rho_j^2; wall pair: their positive parts.
-        const double pij = prho2[j] + fj * pi + (1.0 - fj) * pushi;
+        const double pij = P[m] + fj * pi + (1.0 - fj) * pushi;
         const double inv_rr = 1.0 / (r2 + eta2), inv_rs = 1.0 / (ri + rj);
-        const double udx = ui - u[j], wdz = wi - w[j];
+        const double udx = ui - U[m], wdz = wi - WJ[m];
         // Monaghan artificial viscosity, only for approaching pairs.
         const double mu = h * std::min(udx * dx + wdz * dz, 0.0) * inv_rr;
         const double PI = (-ac * mu + beta * mu * mu) * 2.0 * inv_rs;
@@ -242,8 +413,8 @@ struct MomentumTerm
         if constexpr (laminar)
           {
             const double visc = 4.0 * nu * mj * inv_rs * Fk * r2 * inv_rr;
-            sax += visc * (uvi - uv[j]);
-            saz += visc * (wvi - wv[j]);
+            sax += visc * (uvi - UV[m]);
+            saz += visc * (wvi - WV[m]);
           }
         const double cx = xsph * fj * mj * 2.0 * inv_rs * W[k];
         sxu -= cx * udx;
@@ -266,7 +437,8 @@ struct MomentumTerm
 struct ContinuityTerm
 {
   static constexpr bool needs_kernel_value = false;
-  const double *rho, *fluid, *u, *w, *gx, *gz;
+  static constexpr unsigned neighbour_fields = nf_velocity | nf_gx | nf_gz;
+  const double *rho, *u, *w, *gx, *gz;
   double *drho;
   double diffusion; // delta h c0
   void block(std::size_t i, const PairBlock &b) const
@@ -274,14 +446,15 @@ struct ContinuityTerm
     double d = 0;
     const double ri = rho[i], ui = u[i], wi = w[i], gxi = gx[i], gzi = gz[i];
     const double *DX = b.dx.data(), *DZ = b.dz.data(), *F = b.F.data();
-    const double *VOL = b.vol.data(), *RHO = b.rho.data();
+    const double *VOL = b.vol.data(), *RHO = b.rho.data(), *FL = b.fluid, *U = b.u, *WJ = b.w,
+                 *GX = b.field(nf_gx), *GZ = b.field(nf_gz);
     HYFLUME_FOR_EACH_PAIR(b, "omp simd reduction(+ : d)", {
-        const double fj = fluid[j], dx = DX[k], dz = DZ[k];
-        const double gsx = gxi + fj * gx[j] + (1.0 - fj) * gxi;
-        const double gsz = gzi + fj * gz[j] + (1.0 - fj) * gzi;
+        const double fj = FL[m], dx = DX[k], dz = DZ[k];
+        const double gsx = gxi + fj * GX[m] + (1.0 - fj) * gxi;
+        const double gsz = gzi + fj * GZ[m] + (1.0 - fj) * gzi;
         const double psi_dot = -2.0 * (RHO[k] - ri) - (gsx * dx + gsz * dz);
         // m_j = V_j rho_j.
-        d += VOL[k] * (RHO[k] * ((ui - u[j]) * dx + (wi - w[j]) * dz) + diffusion * psi_dot) * F[k];
+        d += VOL[k] * (RHO[k] * ((ui - U[m]) * dx + (wi - WJ[m]) * dz) + diffusion * psi_dot) * F[k];
     })
     drho[i] = d;
   }

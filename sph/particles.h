@@ -14,6 +14,27 @@ enum class ParticleKind : std::uint8_t { fluid = 0, wall = 1 };
 /// ghost has one x and one z bit (point reflection through the corner, seed §4.2.3).
 enum GhostMirror : std::uint8_t { mirror_left = 1, mirror_right = 2, mirror_bottom = 4, mirror_top = 8 };
 
+/// One 64-byte line of 8 doubles per particle, 64-byte aligned: the fields a fluid sweep reads
+/// from each neighbour, written before the sweep (for_each_fluid_pair, sph/interactions.h) so that
+/// a neighbour costs one cache-line load instead of one gather per field.
+class NeighbourRecords
+{
+public:
+  static constexpr std::size_t width = 8;
+  void resize(std::size_t n)
+  {
+    if (storage_.size() >= n * width + width) return;
+    storage_.assign(n * width + width, 0.0);
+    const auto addr = reinterpret_cast<std::uintptr_t>(storage_.data());
+    offset_ = ((64 - addr % 64) % 64) / sizeof(double);
+  }
+  double *data() { return storage_.data() + offset_; }
+
+private:
+  std::vector<double> storage_;
+  std::size_t offset_ = 0;
+};
+
 struct ParticleSet
 {
   // Persistent state: permuted by reorder().
@@ -47,6 +68,7 @@ struct ParticleSet
   std::vector<double> shift_x, shift_z; // particle-shifting direction (-grad C, projected at the surface)
   std::vector<double> wall_u, wall_w;   // wall particles: velocity of the wall itself
   std::vector<double> wall_ax, wall_az; // wall particles: acceleration of the wall
+  NeighbourRecords records;             // scratch of the fluid sweeps
 
   std::size_t size() const { return x.size(); }
   std::size_t n_fluid = 0, n_wall = 0;

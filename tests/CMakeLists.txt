@@ -12,13 +12,15 @@ target_link_libraries(sph_unit_tests PRIVATE hyflume_sph GTest::gtest_main hyflu
 # Two threads here whatever scripts/test.sh sets: the unit tests (neighbour search against brute
 # force, kernels) must see the parallel loops; they are short, so oversubscription does not matter.
 gtest_discover_tests(sph_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=2")
-# The neighbour search once more with the portable candidate filter (select_within without
-# AVX-512), which a build with HYFLUME_NATIVE=OFF or on another CPU uses.
-add_executable(sph_unit_tests_portable sph/test_neighbour_search.cc)
+# The neighbour search, the hydrostatic tank and the conservation checks once more with the
+# portable (non-AVX-512) SPH library, whose candidate filter and neighbour-record copy a build with
+# HYFLUME_NATIVE=OFF or another CPU uses.
+add_executable(sph_unit_tests_portable sph/test_neighbour_search.cc sph/test_hydrostatic.cc
+               sph/test_conservation.cc)
 target_compile_options(sph_unit_tests_portable PRIVATE -mno-avx512f -Wall -Wextra)
-target_link_libraries(sph_unit_tests_portable PRIVATE hyflume_sph GTest::gtest_main)
+target_link_libraries(sph_unit_tests_portable PRIVATE hyflume_sph_portable GTest::gtest_main)
 gtest_discover_tests(sph_unit_tests_portable TEST_PREFIX "portable." DISCOVERY_TIMEOUT 60
-                     PROPERTIES LABELS "unit" ENVIRONMENT "OMP_NUM_THREADS=2")
+                     PROPERTIES LABELS "portable" ENVIRONMENT "OMP_NUM_THREADS=2")
 
 # Physics checks at coarse resolution against analytic references and conservation laws.
 add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc)
