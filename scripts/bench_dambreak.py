@@ -9,6 +9,7 @@ run on the machine meanwhile (the script refuses to start when the load average 
 unless --force).
 
 usage: bench_dambreak.py [--build build] [--resolutions 60,120,240] [--out docs/performance/dambreak.json]
+       bench_dambreak.py --motion-overhead [--repeat 3]
 """
 import argparse
 import json
@@ -52,6 +53,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")
     ap.add_argument("--force", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of the --motion-overhead variants (fastest kept)")
     ap.add_argument("--motion-overhead", action="store_true",
                     help="only measure the cost of moving walls and probes (issue 3, section 5)")
     a = ap.parse_args()
@@ -94,23 +96,34 @@ def main():
 def motion_overhead(a, threads):
     """The same dam break (H/dp = 60, 0.5 s) with fixed walls; with the tank moving (a formula motion
     of amplitude 1e-9 m: the same flow, but every wall particle is placed and its kinematics
-    evaluated at every stage); and moving plus 20 probes (10 gauges, 10 pressure points, one force
-    segment, sampled every step). Reports particle-steps per second and the overhead of each."""
+    evaluated at every stage); and moving plus 21 probes (10 gauges, 10 pressure points, one force
+    segment), sampled at every step and every millisecond. Reports particle-steps per second and the
+    overhead of each."""
     n, end = 60, 0.5
     probes = ["Probes/Gauges=" + "; ".join(f"g{k}: {0.1 + 0.3 * k:.2f}" for k in range(10)),
               "Probes/Pressure=" + "; ".join(f"p{k}: 3.22, {0.02 + 0.05 * k:.2f}" for k in range(10)),
-              "Probes/Forces=wall: 3.22, 0, 3.22, 0.6", "Time/Probe interval=1e-6"]
+              "Probes/Forces=wall: 3.22, 0, 3.22, 0.6"]
     variants = {"fixed": [], "moving": ["Tank motion/Type=formula", "Tank motion/Horizontal=1e-9*sin(t)"]}
-    variants["moving_with_probes"] = variants["moving"] + probes
+    # The probes sampled at every step (the stress case), and every millisecond (about every second
+    # step here; the validation runs sample every 0.5-10 ms).
+    variants["moving_with_probes"] = variants["moving"] + probes + ["Time/Probe interval=1e-6"]
+    variants["moving_with_probes_1ms"] = variants["moving"] + probes + ["Time/Probe interval=1e-3"]
+    # The VM's speed drifts by up to 15 % over minutes: the variants run in turn, a.repeat rounds,
+    # and each keeps its fastest run.
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name, extra in variants.items():
-            info = run(a.build, os.path.join(tmp, name), n, end, threads, extra)
-            out[name] = {k: info.get(k) for k in ("status", "steps", "wall_seconds", "particle_steps_per_second",
-                                                   "time_shares", "particles")}
-            print(name, json.dumps(out[name]), flush=True)
+        for rnd in range(a.repeat):
+            for name, extra in variants.items():
+                info = run(a.build, os.path.join(tmp, name), n, end, threads, extra)
+                r = {k: info.get(k) for k in ("status", "steps", "wall_seconds", "particle_steps_per_second",
+                                              "time_shares", "particles")}
+                print(f"round {rnd + 1}", name, json.dumps(r), flush=True)
+                if name not in out or r["particle_steps_per_second"] > out[name]["particle_steps_per_second"]:
+                    out[name] = r
+        for name in out:
+            out[name]["rounds"] = a.repeat
     base = out["fixed"]["particle_steps_per_second"]
-    for name in ("moving", "moving_with_probes"):
+    for name in ("moving", "moving_with_probes", "moving_with_probes_1ms"):
         out[name]["slowdown"] = base / out[name]["particle_steps_per_second"] - 1
     path = os.path.join(os.path.dirname(a.out), "motion_overhead.json")
     os.makedirs(os.path.dirname(path), exist_ok=True)

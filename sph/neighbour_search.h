@@ -19,6 +19,7 @@
 
 #include "sph/particles.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 #if defined(__AVX512F__) && defined(__AVX512VL__)
@@ -63,6 +64,16 @@ public:
     const int ix0 = cx > reach_ - 1 ? cx - reach_ : 0, ix1 = cx + reach_ < nx_ ? cx + reach_ : nx_ - 1;
     const int iz0 = cz > reach_ - 1 ? cz - reach_ : 0, iz1 = cz + reach_ < nz_ ? cz + reach_ : nz_ - 1;
     for (int iz = iz0; iz <= iz1; ++iz) f(begin(ix0, iz), end(ix1, iz));
+  }
+
+  /// Calls f(begin, end) for the index ranges (one per row of cells) that hold every particle
+  /// with x0 <= x <= x1 now: the cells over [x0, x1] and one more on each side, since a particle
+  /// moves less than a cell between sorts.
+  template <class F>
+  void for_each_in_columns(double x0, double x1, F &&f) const
+  {
+    const int ix0 = std::max(cell_x(x0) - 1, 0), ix1 = std::min(cell_x(x1) + 1, nx_ - 1);
+    for (int iz = 0; iz < nz_; ++iz) f(begin(ix0, iz), end(ix1, iz));
   }
 
   int cell_x(double x) const;

@@ -677,16 +677,24 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
     // Fluid particles within the support of the line, with their position along it.
     std::vector<std::uint32_t> col;
     double smax = -std::numeric_limits<double>::infinity(), smin = -smax;
-    for (std::size_t j = 0; j < ps_.size(); ++j)
-      {
-        if (ps_.kind[j] != ParticleKind::fluid) continue;
-        const double rx = ps_.x[j] - bx, rz = ps_.z[j] - bz;
-        const double along = rx * ex + rz * ez, across = rx * ez - rz * ex;
-        if (std::abs(across) >= K.radius) continue;
-        col.push_back(static_cast<std::uint32_t>(j));
-        smax = std::max(smax, along);
-        smin = std::min(smin, along);
-      }
+    auto collect = [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t j = lo; j < hi; ++j)
+        {
+          if (ps_.kind[j] != ParticleKind::fluid) continue;
+          const double rx = ps_.x[j] - bx, rz = ps_.z[j] - bz;
+          const double along = rx * ex + rz * ez, across = rx * ez - rz * ex;
+          if (std::abs(across) >= K.radius) continue;
+          col.push_back(static_cast<std::uint32_t>(j));
+          smax = std::max(smax, along);
+          smin = std::min(smin, along);
+        }
+    };
+    // A vertical gauge reads only the grid's columns of cells around it; a tilted one (rolling
+    // tank) scans all particles.
+    if (ex == 0.0)
+      grid_.for_each_in_columns(bx - K.radius, bx + K.radius, collect);
+    else
+      collect(0, ps_.size());
     if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
     auto fraction = [&](double s) {
       const double qx = bx + s * ex, qz = bz + s * ez;
@@ -784,33 +792,42 @@ std::vector<std::string> Simulation::probe_names() const
 
 std::vector<double> Simulation::probe_values() const
 {
-  std::vector<double> v;
-  for (const auto &p : config_.probes)
-    switch (p.type)
-      {
-        case ProbeType::pressure: {
-          // A sensor face is sampled at 11 points along it and averaged.
-          const int n = p.segment ? 11 : 1;
-          double sum = 0;
-          for (int k = 0; k < n; ++k)
-            {
-              const double s = n > 1 ? double(k) / (n - 1) : 0.0;
-              sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z));
-            }
-          v.push_back(sum / n);
-          break;
+  // Column of each probe (a force takes two); the probes are independent, so they are evaluated
+  // in parallel (a gauge marches down its column, a sensor face samples 11 points).
+  const std::size_t np = config_.probes.size();
+  std::vector<std::size_t> column(np);
+  std::size_t nv = 0;
+  for (std::size_t k = 0; k < np; ++k)
+    {
+      column[k] = nv;
+      nv += config_.probes[k].type == ProbeType::force ? 2 : 1;
+    }
+  std::vector<double> v(nv);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t k = 0; k < np; ++k)
+    {
+      const ProbeSpec &p = config_.probes[k];
+      double *out = &v[column[k]];
+      switch (p.type)
+        {
+          case ProbeType::pressure: {
+            // A sensor face is sampled at 11 points along it and averaged.
+            const int n = p.segment ? 11 : 1;
+            double sum = 0;
+            for (int q = 0; q < n; ++q)
+              {
+                const double s = n > 1 ? double(q) / (n - 1) : 0.0;
+                sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z));
+              }
+            out[0] = sum / n;
+            break;
+          }
+          case ProbeType::gauge: out[0] = surface_elevation(p.x, p.frame); break;
+          case ProbeType::front: out[0] = front_position(); break;
+          case ProbeType::runup: out[0] = run_up(p.x, p.frame); break;
+          case ProbeType::force: force_on_segment(p.frame, p.x, p.z, p.x1, p.z1, out[0], out[1]); break;
         }
-        case ProbeType::gauge: v.push_back(surface_elevation(p.x, p.frame)); break;
-        case ProbeType::front: v.push_back(front_position()); break;
-        case ProbeType::runup: v.push_back(run_up(p.x, p.frame)); break;
-        case ProbeType::force: {
-          double fx, fz;
-          force_on_segment(p.frame, p.x, p.z, p.x1, p.z1, fx, fz);
-          v.push_back(fx);
-          v.push_back(fz);
-          break;
-        }
-      }
+    }
   const Integrals in = integrals();
   v.insert(v.end(), {in.mass, in.kinetic, in.potential, in.internal, max_speed_});
   if (config_.damping.length > 0) v.push_back(damping_loss_);
