@@ -9,7 +9,7 @@ run on the machine meanwhile (the script refuses to start when the load average 
 unless --force).
 
 usage: bench_dambreak.py [--build build] [--resolutions 60,120,240] [--out docs/performance/dambreak.json]
-       bench_dambreak.py --motion-overhead [--repeat 3]
+       bench_dambreak.py --motion-overhead [--repeat 5]
 """
 import argparse
 import json
@@ -53,7 +53,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")
     ap.add_argument("--force", action="store_true")
-    ap.add_argument("--repeat", type=int, default=3, help="rounds of the --motion-overhead variants (fastest kept)")
+    ap.add_argument("--repeat", type=int, default=5, help="rounds of the --motion-overhead variants (median kept)")
     ap.add_argument("--motion-overhead", action="store_true",
                     help="only measure the cost of moving walls and probes (issue 3, section 5)")
     a = ap.parse_args()
@@ -108,9 +108,9 @@ def motion_overhead(a, threads):
     # step here; the validation runs sample every 0.5-10 ms).
     variants["moving_with_probes"] = variants["moving"] + probes + ["Time/Probe interval=1e-6"]
     variants["moving_with_probes_1ms"] = variants["moving"] + probes + ["Time/Probe interval=1e-3"]
-    # The VM's speed drifts by up to 15 % over minutes: the variants run in turn, a.repeat rounds,
-    # and each keeps its fastest run.
-    out = {}
+    # This VM's speed jumps by up to 30 % from one run to the next: the variants run in turn,
+    # a.repeat rounds, and each reports its median run (all rounds' rates are kept).
+    rounds = {name: [] for name in variants}
     with tempfile.TemporaryDirectory() as tmp:
         for rnd in range(a.repeat):
             for name, extra in variants.items():
@@ -118,10 +118,11 @@ def motion_overhead(a, threads):
                 r = {k: info.get(k) for k in ("status", "steps", "wall_seconds", "particle_steps_per_second",
                                               "time_shares", "particles")}
                 print(f"round {rnd + 1}", name, json.dumps(r), flush=True)
-                if name not in out or r["particle_steps_per_second"] > out[name]["particle_steps_per_second"]:
-                    out[name] = r
-        for name in out:
-            out[name]["rounds"] = a.repeat
+                rounds[name].append(r)
+    out = {}
+    for name, rs in rounds.items():
+        rs = sorted(rs, key=lambda r: r["particle_steps_per_second"])
+        out[name] = dict(rs[len(rs) // 2], rounds_particle_steps_per_second=[r["particle_steps_per_second"] for r in rs])
     base = out["fixed"]["particle_steps_per_second"]
     for name in ("moving", "moving_with_probes", "moving_with_probes_1ms"):
         out[name]["slowdown"] = base / out[name]["particle_steps_per_second"] - 1
