@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <omp.h>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -135,6 +136,23 @@ inline void transpose8x8(__m512d r[8])
 #endif
 } // namespace detail
 
+/// Boundaries [part[t], part[t + 1]) of omp_get_max_threads() contiguous index runs holding
+/// equal numbers of fluid particles (a serial pass over the kinds, a few microseconds; the storage
+/// belongs to the calling thread and is rewritten at every call).
+inline const std::vector<std::size_t> &fluid_partition(const ParticleKind *kind, std::size_t n)
+{
+  thread_local std::vector<std::size_t> part;
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  part.assign(nt + 1, n);
+  part[0] = 0;
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < n; ++i) fluid += kind[i] == ParticleKind::fluid;
+  std::size_t seen = 0, t = 1;
+  for (std::size_t i = 0; i < n && t < nt; ++i)
+    if (kind[i] == ParticleKind::fluid && ++seen * nt > t * fluid) part[t++] = i;
+  return part;
+}
+
 /// Returns the number of particle-neighbour interactions evaluated (pairs inside the support).
 /// `grid` must hold the current particle order (CellGrid::index_sorted) with cells at least
 /// (support radius + twice the largest displacement since the sort)/reach wide.
@@ -188,11 +206,16 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
         }
     }
 
+  // Each thread takes one contiguous run of the cell-sorted particles holding an equal share of
+  // the fluid: its neighbours' records then stay in its own core's cache (interleaved chunks of
+  // 128 particles ran 1.25-1.35 times slower on two threads at H/dp = 120).
+  const std::vector<std::size_t> &part = fluid_partition(kind, n);
+
 #pragma omp parallel reduction(+ : interactions)
   {
     PairBlock b;
-#pragma omp for schedule(static, 128)
-    for (std::size_t i = 0; i < n; ++i)
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    for (std::size_t i = part[t]; i < part[t + 1]; ++i)
       {
         if (kind[i] != ParticleKind::fluid) continue;
         const double xi = x[i], zi = z[i];
