@@ -137,19 +137,20 @@ inline void transpose8x8(__m512d r[8])
 } // namespace detail
 
 /// Boundaries [part[t], part[t + 1]) of omp_get_max_threads() contiguous index runs holding
-/// equal numbers of fluid particles (a serial pass over the kinds, a few microseconds; the storage
-/// belongs to the calling thread and is rewritten at every call).
-inline const std::vector<std::size_t> &fluid_partition(const ParticleKind *kind, std::size_t n)
+/// equal numbers of particles of kind `k` (a serial pass over the kinds, a few microseconds; the
+/// storage belongs to the calling thread and is rewritten at every call). A thread that sweeps
+/// one run of the cell-sorted particles finds its neighbours in its own core's cache.
+inline const std::vector<std::size_t> &kind_partition(const ParticleKind *kind, std::size_t n, ParticleKind k)
 {
   thread_local std::vector<std::size_t> part;
   const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
   part.assign(nt + 1, n);
   part[0] = 0;
-  std::size_t fluid = 0;
-  for (std::size_t i = 0; i < n; ++i) fluid += kind[i] == ParticleKind::fluid;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) total += kind[i] == k;
   std::size_t seen = 0, t = 1;
   for (std::size_t i = 0; i < n && t < nt; ++i)
-    if (kind[i] == ParticleKind::fluid && ++seen * nt > t * fluid) part[t++] = i;
+    if (kind[i] == k && ++seen * nt > t * total) part[t++] = i;
   return part;
 }
 
@@ -209,7 +210,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
   // Each thread takes one contiguous run of the cell-sorted particles holding an equal share of
   // the fluid: its neighbours' records then stay in its own core's cache (interleaved chunks of
   // 128 particles ran 1.25-1.35 times slower on two threads at H/dp = 120).
-  const std::vector<std::size_t> &part = fluid_partition(kind, n);
+  const std::vector<std::size_t> &part = kind_partition(kind, n, ParticleKind::fluid);
 
 #pragma omp parallel reduction(+ : interactions)
   {
