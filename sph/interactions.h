@@ -136,15 +136,13 @@ inline void transpose8x8(__m512d r[8])
 #endif
 } // namespace detail
 
-/// Boundaries [part[t], part[t + 1]) of omp_get_max_threads() contiguous index runs holding
-/// equal numbers of particles of kind `k` (a serial pass over the kinds, a few microseconds; the
-/// storage belongs to the calling thread and is rewritten at every call). A thread that sweeps
+/// Boundaries [part[t], part[t + 1]) of nt contiguous index runs holding equal numbers of
+/// particles of kind `k` (a serial pass over the kinds, a few microseconds). A thread that sweeps
 /// one run of the cell-sorted particles finds its neighbours in its own core's cache.
-inline const std::vector<std::size_t> &kind_partition(const ParticleKind *kind, std::size_t n, ParticleKind k)
+inline std::vector<std::size_t> kind_partition(const ParticleKind *kind, std::size_t n, ParticleKind k,
+                                               std::size_t nt)
 {
-  thread_local std::vector<std::size_t> part;
-  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
-  part.assign(nt + 1, n);
+  std::vector<std::size_t> part(nt + 1, n);
   part[0] = 0;
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) total += kind[i] == k;
@@ -210,10 +208,12 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
   // Each thread takes one contiguous run of the cell-sorted particles holding an equal share of
   // the fluid: its neighbours' records then stay in its own core's cache (interleaved chunks of
   // 128 particles ran 1.25-1.35 times slower on two threads at H/dp = 120).
-  const std::vector<std::size_t> &part = kind_partition(kind, n, ParticleKind::fluid);
+  std::vector<std::size_t> part;
 
 #pragma omp parallel reduction(+ : interactions)
   {
+#pragma omp single
+    part = kind_partition(kind, n, ParticleKind::fluid, static_cast<std::size_t>(omp_get_num_threads()));
     PairBlock b;
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     for (std::size_t i = part[t]; i < part[t + 1]; ++i)
