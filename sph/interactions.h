@@ -92,6 +92,11 @@ struct PairBlock
       {
         for (auto *v : {&xj_copy, &zj_copy, &fluid_copy, &u_copy, &w_copy}) v->resize(m);
         for (auto &v : opt_copy) v.resize(m);
+        // The terms read the copies.
+        fluid = fluid_copy.data();
+        u = u_copy.data();
+        w = w_copy.data();
+        for (int s = 0; s < n_optional_fields; ++s) opt[s] = opt_copy[s].data();
       }
   }
 };
@@ -215,6 +220,13 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
 #pragma omp single
     part = kind_partition(kind, n, ParticleKind::fluid, static_cast<std::size_t>(omp_get_num_threads()));
     PairBlock b;
+#if !HYFLUME_NEIGHBOUR_RECORDS
+    // The terms read the particle arrays at j.
+    b.fluid = ps.fluid.data();
+    b.u = ps.u.data();
+    b.w = ps.w.data();
+    for (int f = 0; f < n_optional_fields; ++f) b.opt[f] = optional_source[f];
+#endif
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     for (std::size_t i = part[t]; i < part[t + 1]; ++i)
       {
@@ -239,6 +251,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
 #if HYFLUME_NEIGHBOUR_RECORDS
         {
           double *bxj = b.xj_copy.data(), *bzj = b.zj_copy.data(), *bfl = b.fluid_copy.data();
+          // Slots 6 and 7 without a field of their own land in dx, dz, which are written below.
           double *out[8] = {bxj, bzj, bvol, brho, b.u_copy.data(), b.w_copy.data(),
                             slots[0] >= 0 ? b.opt_copy[slots[0]].data() : bdx,
                             slots[1] >= 0 ? b.opt_copy[slots[1]].data() : bdz};
@@ -251,20 +264,14 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
 #pragma GCC unroll 8
               for (int s = 0; s < 8; ++s) _mm512_storeu_pd(out[s] + k, r[s]);
             }
-          b.fluid = bfl;
-          b.u = b.u_copy.data();
-          b.w = b.w_copy.data();
           for (int f = 0; f < n_optional_fields; ++f)
-            {
-              b.opt[f] = b.opt_copy[f].data();
-              if ((need & optional_fields[f]) && f != slots[0] && f != slots[1])
-                {
-                  const double *src = optional_source[f];
-                  double *dst = b.opt_copy[f].data();
+            if ((need & optional_fields[f]) && f != slots[0] && f != slots[1])
+              {
+                const double *src = optional_source[f];
+                double *dst = b.opt_copy[f].data();
 #pragma omp simd
-                  for (std::size_t k = 0; k < c; ++k) dst[k] = src[static_cast<std::int32_t>(bj[k])];
-                }
-            }
+                for (std::size_t k = 0; k < c; ++k) dst[k] = src[static_cast<std::int32_t>(bj[k])];
+              }
 #pragma omp simd
           for (std::size_t k = 0; k < c; ++k)
             {
@@ -282,10 +289,6 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
             }
         }
 #else
-        b.fluid = ps.fluid.data();
-        b.u = ps.u.data();
-        b.w = ps.w.data();
-        for (int f = 0; f < n_optional_fields; ++f) b.opt[f] = optional_source[f];
 #pragma omp simd
         for (std::size_t k = 0; k < c; ++k)
           {

@@ -50,8 +50,8 @@ public:
   /// After the particle arrays have been reordered with `perm`: rebuilds the cell ranges and
   /// remembers the cell of each (sorted) particle.
   void index_sorted(const std::vector<double> &x, const std::vector<double> &z);
-  /// Cell of particle i at the last sort: its neighbours are in the 3x3 block around this cell
-  /// until some particle has moved more than (cell size - radius)/2.
+  /// Cell of particle i at the last sort: its neighbours are in the (2 reach + 1)^2 block around
+  /// this cell until some particle has moved more than (reach x cell size - radius)/2.
   std::uint32_t cell_of(std::size_t i) const { return sorted_cell_[i]; }
   /// Calls f(begin, end) for each of the 2 reach + 1 contiguous index ranges (rows of the block
   /// of cells around the cell of sorted particle i) that hold its candidate neighbours.
