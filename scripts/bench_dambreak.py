@@ -9,7 +9,7 @@ run on the machine meanwhile (the script refuses to start when the load average 
 unless --force).
 
 usage: bench_dambreak.py [--build build] [--resolutions 60,120,240] [--out docs/performance/dambreak.json]
-       bench_dambreak.py --motion-overhead [--repeat 5]
+       bench_dambreak.py --motion-overhead [--repeat 7]
 """
 import argparse
 import json
@@ -53,7 +53,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")
     ap.add_argument("--force", action="store_true")
-    ap.add_argument("--repeat", type=int, default=5, help="rounds of the --motion-overhead variants (median kept)")
+    ap.add_argument("--repeat", type=int, default=7, help="rounds of the --motion-overhead variants (median of the per-round slowdowns kept)")
     ap.add_argument("--motion-overhead", action="store_true",
                     help="only measure the cost of moving walls and probes (issue 3, section 5)")
     a = ap.parse_args()
@@ -108,24 +108,34 @@ def motion_overhead(a, threads):
     # step here; the validation runs sample every 0.5-10 ms).
     variants["moving_with_probes"] = variants["moving"] + probes + ["Time/Probe interval=1e-6"]
     variants["moving_with_probes_1ms"] = variants["moving"] + probes + ["Time/Probe interval=1e-3"]
-    # This VM's speed jumps by up to 30 % from one run to the next: the variants run in turn,
-    # a.repeat rounds, and each reports its median run (all rounds' rates are kept).
-    rounds = {name: [] for name in variants}
+    # This VM's speed jumps by up to 30 % between spells that last from seconds to minutes, so a
+    # median over all runs of a variant can compare a fast spell with a slow one. The variants run
+    # in turn (the order reversed every other round, to cancel a drift), and each variant's
+    # slowdown is taken within its round, against the fixed-wall run of the same round; the median
+    # over the rounds is reported (every round's rates are kept).
+    rounds = []
+    names = list(variants)
     with tempfile.TemporaryDirectory() as tmp:
         for rnd in range(a.repeat):
-            for name, extra in variants.items():
-                info = run(a.build, os.path.join(tmp, name), n, end, threads, extra)
+            this = {}
+            for name in (names if rnd % 2 == 0 else names[::-1]):
+                info = run(a.build, os.path.join(tmp, name), n, end, threads, variants[name])
                 r = {k: info.get(k) for k in ("status", "steps", "wall_seconds", "particle_steps_per_second",
                                               "time_shares", "particles")}
                 print(f"round {rnd + 1}", name, json.dumps(r), flush=True)
-                rounds[name].append(r)
+                this[name] = r
+            rounds.append(this)
     out = {}
-    for name, rs in rounds.items():
-        rs = sorted(rs, key=lambda r: r["particle_steps_per_second"])
-        out[name] = dict(rs[len(rs) // 2], rounds_particle_steps_per_second=[r["particle_steps_per_second"] for r in rs])
-    base = out["fixed"]["particle_steps_per_second"]
-    for name in ("moving", "moving_with_probes", "moving_with_probes_1ms"):
-        out[name]["slowdown"] = base / out[name]["particle_steps_per_second"] - 1
+    for name in names:
+        rs = sorted((rd[name] for rd in rounds), key=lambda r: r["particle_steps_per_second"])
+        out[name] = dict(rs[len(rs) // 2],
+                         rounds_particle_steps_per_second=[rd[name]["particle_steps_per_second"] for rd in rounds])
+    for name in names[1:]:
+        per_round = sorted(rd["fixed"]["particle_steps_per_second"] / rd[name]["particle_steps_per_second"] - 1
+                           for rd in rounds)
+        out[name]["slowdown"] = per_round[len(per_round) // 2]
+        out[name]["rounds_slowdown"] = [rd["fixed"]["particle_steps_per_second"] / rd[name]["particle_steps_per_second"] - 1
+                                        for rd in rounds]
     path = os.path.join(os.path.dirname(a.out), "motion_overhead.json")
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
