@@ -39,87 +39,92 @@ void extrapolate_walls(ParticleSet &ps, const NeighbourList &nl, const Neighbour
 {
   const std::size_t n = ps.size();
   const double R = K.radius, R2 = R * R;
-#pragma omp parallel for schedule(static, 64)
-  for (std::size_t i = 0; i < n; ++i)
-    {
-      if (ps.kind[i] != ParticleKind::wall || ps.ghost_of[i] >= 0) continue; // ghosts: Simulation
-      // Pressure: Adami et al. (2012) eq. 27, sum over the fluid around the wall particle.
-      double sw = 0, spw = 0, srx = 0, srz = 0;
-      const std::uint32_t *nb = nl.neighbours(i);
-      const std::uint32_t cnt = nl.count(i);
-      for (std::uint32_t k = 0; k < cnt; ++k)
-        {
-          const std::uint32_t j = nb[k];
-          const double dx = ps.x[i] - ps.x[j], dz = ps.z[i] - ps.z[j], r2 = dx * dx + dz * dz;
-          if (r2 >= R2) continue;
-          const double W = K.W(std::sqrt(r2));
-          sw += W;
-          spw += ps.p[j] * W;
-          srx += ps.rho[j] * dx * W;
-          srz += ps.rho[j] * dz * W;
-        }
-      const double wu = ps.wall_u[i], ww = ps.wall_w[i];
-      if (sw <= 0.0)
-        {
-          ps.p[i] = 0.0;
-          ps.rho[i] = eos.rho0;
-          ps.vol[i] = ps.mass[i] / eos.rho0;
-          ps.prho2[i] = ps.prho2_push[i] = 0.0;
-          ps.u[i] = ps.uv[i] = wu;
-          ps.w[i] = ps.wv[i] = ww;
-          continue;
-        }
-      // (g - a_wall) . sum rho_f r_wf W_wf, with g = (0, -gravity).
-      const double body = -ps.wall_ax[i] * srx + (-gravity - ps.wall_az[i]) * srz;
-      const double pw = (spw + body) / sw;
-      ps.p[i] = pw;
-      // The density the fluid sees in the delta-SPH diffusion is that of the pushing pressure:
-      // below a lid or a jet leaving a wall the extrapolated pressure is negative, and a wall
-      // density below rho0 would keep draining the adjacent fluid's density until it explodes in
-      // tension (SPHERIC 10: a particle in the lid corner at rho = 274 kg/m^3, 23 m/s).
-      ps.rho[i] = eos.density(std::max(pw, 0.0));
-      ps.vol[i] = ps.mass[i] / ps.rho[i];
-      // Walls only push: a wall neighbour exerts its positive pressure.
-      ps.prho2[i] = ps.prho2_push[i] = std::max(pw, 0.0) / (ps.rho[i] * ps.rho[i]);
+  // Contiguous runs of wall particles, one per thread, balanced by the threads' timings (the cost
+  // of a wall particle ranges from nothing, dry, to two full neighbour sums).
+  for_each_balanced_run(ps.kind.data(), n, ParticleKind::wall, ps.sweep.wall_balance,
+                        [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i)
+      {
+        if (ps.kind[i] != ParticleKind::wall || ps.ghost_of[i] >= 0) continue; // ghosts: Simulation
+        // Pressure: Adami et al. (2012) eq. 27, sum over the fluid around the wall particle.
+        double sw = 0, spw = 0, srx = 0, srz = 0;
+        const std::uint32_t *nb = nl.neighbours(i);
+        const std::uint32_t cnt = nl.count(i);
+        for (std::uint32_t k = 0; k < cnt; ++k)
+          {
+            const std::uint32_t j = nb[k];
+            const double dx = ps.x[i] - ps.x[j], dz = ps.z[i] - ps.z[j], r2 = dx * dx + dz * dz;
+            if (r2 >= R2) continue;
+            const double W = K.W(std::sqrt(r2));
+            sw += W;
+            spw += ps.p[j] * W;
+            srx += ps.rho[j] * dx * W;
+            srz += ps.rho[j] * dz * W;
+          }
+        const double wu = ps.wall_u[i], ww = ps.wall_w[i];
+        if (sw <= 0.0)
+          {
+            ps.p[i] = 0.0;
+            ps.rho[i] = eos.rho0;
+            ps.vol[i] = ps.mass[i] / eos.rho0;
+            ps.prho2[i] = ps.prho2_push[i] = 0.0;
+            ps.u[i] = ps.uv[i] = wu;
+            ps.w[i] = ps.wv[i] = ww;
+            continue;
+          }
+        // (g - a_wall) . sum rho_f r_wf W_wf, with g = (0, -gravity).
+        const double body = -ps.wall_ax[i] * srx + (-gravity - ps.wall_az[i]) * srz;
+        const double pw = (spw + body) / sw;
+        ps.p[i] = pw;
+        // The density the fluid sees in the delta-SPH diffusion is that of the pushing pressure:
+        // below a lid or a jet leaving a wall the extrapolated pressure is negative, and a wall
+        // density below rho0 would keep draining the adjacent fluid's density until it explodes in
+        // tension (SPHERIC 10: a particle in the lid corner at rho = 274 kg/m^3, 23 m/s).
+        ps.rho[i] = eos.density(std::max(pw, 0.0));
+        ps.vol[i] = ps.mass[i] / ps.rho[i];
+        // Walls only push: a wall neighbour exerts its positive pressure.
+        ps.prho2[i] = ps.prho2_push[i] = std::max(pw, 0.0) / (ps.rho[i] * ps.rho[i]);
 
-      // Velocity: Marrone et al. (2013): interpolate the fluid velocity at the interpolation
-      // point mirrored across the surface, r_I = 2 r_s - r_w, then mirror it.
-      const double xI = 2.0 * ps.xs[i] - ps.x[i], zI = 2.0 * ps.zs[i] - ps.z[i];
-      double su = 0, sww = 0, sv = 0;
-      const std::uint32_t *mb = mirror.neighbours(i);
-      const std::uint32_t mc = mirror.count(i);
-      for (std::uint32_t k = 0; k < mc; ++k)
-        {
-          const std::uint32_t j = mb[k];
-          const double dx = xI - ps.x[j], dz = zI - ps.z[j], r2 = dx * dx + dz * dz;
-          if (r2 >= R2) continue;
-          const double W = K.W(std::sqrt(r2));
-          sv += W;
-          su += ps.u[j] * W;
-          sww += ps.w[j] * W;
-        }
-      double uI = wu, wI = ww;
-      if (sv > 0.0) { uI = su / sv; wI = sww / sv; }
-      double nx = ps.xs[i] - ps.x[i], nz = ps.zs[i] - ps.z[i];
-      const double nn = std::sqrt(nx * nx + nz * nz);
-      nx /= nn;
-      nz /= nn;
-      // Free slip: keep the tangential part, reflect the normal part about the wall's.
-      const double un = (uI - wu) * nx + (wI - ww) * nz;
-      const double uf = uI - 2.0 * un * nx, wf = wI - 2.0 * un * nz;
-      ps.u[i] = uf;
-      ps.w[i] = wf;
-      if (no_slip)
-        {
-          ps.uv[i] = 2.0 * wu - uI;
-          ps.wv[i] = 2.0 * ww - wI;
-        }
-      else
-        {
-          ps.uv[i] = uf;
-          ps.wv[i] = wf;
-        }
-    }
+        // Velocity: Marrone et al. (2013): interpolate the fluid velocity at the interpolation
+        // point mirrored across the surface, r_I = 2 r_s - r_w, then mirror it.
+        const double xI = 2.0 * ps.xs[i] - ps.x[i], zI = 2.0 * ps.zs[i] - ps.z[i];
+        double su = 0, sww = 0, sv = 0;
+        const std::uint32_t *mb = mirror.neighbours(i);
+        const std::uint32_t mc = mirror.count(i);
+        for (std::uint32_t k = 0; k < mc; ++k)
+          {
+            const std::uint32_t j = mb[k];
+            const double dx = xI - ps.x[j], dz = zI - ps.z[j], r2 = dx * dx + dz * dz;
+            if (r2 >= R2) continue;
+            const double W = K.W(std::sqrt(r2));
+            sv += W;
+            su += ps.u[j] * W;
+            sww += ps.w[j] * W;
+          }
+        double uI = wu, wI = ww;
+        if (sv > 0.0) { uI = su / sv; wI = sww / sv; }
+        double nx = ps.xs[i] - ps.x[i], nz = ps.zs[i] - ps.z[i];
+        const double nn = std::sqrt(nx * nx + nz * nz);
+        nx /= nn;
+        nz /= nn;
+        // Free slip: keep the tangential part, reflect the normal part about the wall's.
+        const double un = (uI - wu) * nx + (wI - ww) * nz;
+        const double uf = uI - 2.0 * un * nx, wf = wI - 2.0 * un * nz;
+        ps.u[i] = uf;
+        ps.w[i] = wf;
+        if (no_slip)
+          {
+            ps.uv[i] = 2.0 * wu - uI;
+            ps.wv[i] = 2.0 * ww - wI;
+          }
+        else
+          {
+            ps.uv[i] = uf;
+            ps.wv[i] = wf;
+          }
+      }
+    return std::size_t{0};
+  });
 }
 
 } // namespace
@@ -180,8 +185,8 @@ std::size_t DeltaSphScheme::density_gradient(ParticleSet &ps, const CellGrid &gr
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
     if (config_.shifting)
-      return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp));
-    return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps));
+      return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp));
+    return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps));
   });
 }
 
@@ -190,11 +195,11 @@ std::size_t DeltaSphScheme::density_gradient_and_momentum(ParticleSet &ps, const
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
     return with_momentum(ps, config_, h_, [&](const auto &momentum) {
       if (config_.shifting)
-        return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp),
+        return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp),
                                    momentum);
       if (config_.delta > 0)
-        return for_each_fluid_pair(ps, ps.records, grid, K, gradient_term(ps), momentum);
-      return for_each_fluid_pair(ps, ps.records, grid, K, momentum);
+        return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps), momentum);
+      return for_each_fluid_pair(ps, ps.sweep, grid, K, momentum);
     });
   });
 }
@@ -203,7 +208,7 @@ std::size_t DeltaSphScheme::momentum_and_continuity(ParticleSet &ps, const CellG
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
     return with_momentum(ps, config_, h_, [&](const auto &momentum) {
-      return for_each_fluid_pair(ps, ps.records, grid, K, momentum, continuity_term(ps, config_, h_));
+      return for_each_fluid_pair(ps, ps.sweep, grid, K, momentum, continuity_term(ps, config_, h_));
     });
   });
 }
@@ -211,7 +216,7 @@ std::size_t DeltaSphScheme::momentum_and_continuity(ParticleSet &ps, const CellG
 std::size_t DeltaSphScheme::continuity(ParticleSet &ps, const CellGrid &grid) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    return for_each_fluid_pair(ps, ps.records, grid, K, continuity_term(ps, config_, h_));
+    return for_each_fluid_pair(ps, ps.sweep, grid, K, continuity_term(ps, config_, h_));
   });
 }
 

@@ -141,20 +141,48 @@ inline void transpose8x8(__m512d r[8])
 #endif
 } // namespace detail
 
-/// Boundaries [part[t], part[t + 1]) of nt contiguous index runs holding equal numbers of
-/// particles of kind `k` (a serial pass over the kinds, a few microseconds). A thread that sweeps
-/// one run of the cell-sorted particles finds its neighbours in its own core's cache.
+/// Boundaries [part[t], part[t + 1]) of contiguous index runs holding the fractions share[t] of
+/// the particles of kind `k` (a serial pass over the kinds, a few microseconds). A thread that
+/// sweeps one run of the cell-sorted particles finds its neighbours in its own core's cache.
 inline std::vector<std::size_t> kind_partition(const ParticleKind *kind, std::size_t n, ParticleKind k,
-                                               std::size_t nt)
+                                               const std::vector<double> &share)
 {
+  const std::size_t nt = share.size();
   std::vector<std::size_t> part(nt + 1, n);
   part[0] = 0;
   std::size_t total = 0;
   for (std::size_t i = 0; i < n; ++i) total += kind[i] == k;
   std::size_t seen = 0, t = 1;
+  double upto = share[0] * static_cast<double>(total); // particles of kind k before boundary t
   for (std::size_t i = 0; i < n && t < nt; ++i)
-    if (kind[i] == k && ++seen * nt > t * total) part[t++] = i;
+    if (kind[i] == k && static_cast<double>(++seen) > upto)
+      {
+        part[t] = i;
+        upto += share[t++] * static_cast<double>(total);
+      }
   return part;
+}
+
+/// Calls body(lo, hi) once on every thread of a parallel team, with [lo, hi) that thread's run of
+/// kind_partition(kind, n, k, balance shares), and feeds each thread's time back to `balance`
+/// (ThreadBalance, sph/particles.h). body returns a count; the sum over the threads is returned.
+template <class Body>
+std::size_t for_each_balanced_run(const ParticleKind *kind, std::size_t n, ParticleKind k, ThreadBalance &balance,
+                                  Body &&body)
+{
+  std::vector<std::size_t> part;
+  std::size_t total = 0;
+#pragma omp parallel reduction(+ : total)
+  {
+#pragma omp single
+    part = kind_partition(kind, n, k, balance.shares(static_cast<std::size_t>(omp_get_num_threads())));
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const double started = omp_get_wtime();
+    total += body(part[t], part[t + 1]);
+    balance.record(t, omp_get_wtime() - started);
+  }
+  balance.update();
+  return total;
 }
 
 /// Returns the number of particle-neighbour interactions evaluated (pairs inside the support).
@@ -163,15 +191,14 @@ inline std::vector<std::size_t> kind_partition(const ParticleKind *kind, std::si
 ///
 /// Neighbour fields travel in records: before the sweep every particle's x, z, +-V (negative for a
 /// wall particle), rho, u, w and the first two optional fields the terms need are written to one
-/// 64-byte line (ps.records). The block then loads each neighbour's line at once and transposes 8
+/// 64-byte line (ps.sweep.records). The block then loads each neighbour's line at once and transposes 8
 /// lines in registers, instead of one 8-wide gather per field (measured 2.2 times cheaper for 8
 /// fields on this machine); the remaining optional fields are gathered. Without AVX-512 every
 /// field is gathered from its array (no records).
 template <class Kernel, class... Terms>
-std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records, const CellGrid &grid,
+std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, const CellGrid &grid,
                                 const Kernel &kernel_ref, const Terms &...terms)
 {
-  std::size_t interactions = 0;
   constexpr bool need_W = (Terms::needs_kernel_value || ...);
   constexpr unsigned need = (Terms::neighbour_fields | ... | 0u);
   constexpr bool use_records = HYFLUME_NEIGHBOUR_RECORDS;
@@ -183,8 +210,6 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
       if (need & optional_fields[f]) sl[used++] = f;
     return sl;
   }();
-  const Kernel kernel = kernel_ref; // a local copy: its constants stay in registers
-  const double R2 = kernel.radius * kernel.radius;
   const std::size_t n = ps.size();
   const double *x = ps.x.data(), *z = ps.z.data(), *vol = ps.vol.data(), *rho = ps.rho.data();
   const ParticleKind *kind = ps.kind.data();
@@ -193,8 +218,8 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
   [[maybe_unused]] double *rec = nullptr;
   if constexpr (use_records)
     {
-      records.resize(n);
-      rec = records.data();
+      scratch.records.resize(n);
+      rec = scratch.records.data();
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
@@ -210,15 +235,13 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
         }
     }
 
-  // Each thread takes one contiguous run of the cell-sorted particles holding an equal share of
-  // the fluid: its neighbours' records then stay in its own core's cache (interleaved chunks of
-  // 128 particles ran 1.25-1.35 times slower on two threads at H/dp = 120).
-  std::vector<std::size_t> part;
-
-#pragma omp parallel reduction(+ : interactions)
-  {
-#pragma omp single
-    part = kind_partition(kind, n, ParticleKind::fluid, static_cast<std::size_t>(omp_get_num_threads()));
+  // Each thread takes one contiguous run of the cell-sorted particles: its neighbours' records
+  // then stay in its own core's cache (interleaved chunks of 128 particles ran 1.25-1.35 times
+  // slower on two threads at H/dp = 120). The runs hold the fluid shares of scratch.fluid_balance,
+  // fed back from each thread's time in the sweeps before.
+  return for_each_balanced_run(kind, n, ParticleKind::fluid, scratch.fluid_balance, [&](std::size_t first, std::size_t last) {
+    const Kernel kernel = kernel_ref; // a local copy: its constants stay in registers
+    const double R2 = kernel.radius * kernel.radius;
     PairBlock b;
 #if !HYFLUME_NEIGHBOUR_RECORDS
     // The terms read the particle arrays at j.
@@ -227,8 +250,8 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
     b.w = ps.w.data();
     for (int f = 0; f < n_optional_fields; ++f) b.opt[f] = optional_source[f];
 #endif
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    for (std::size_t i = part[t]; i < part[t + 1]; ++i)
+    std::size_t interactions = 0;
+    for (std::size_t i = first; i < last; ++i)
       {
         if (kind[i] != ParticleKind::fluid) continue;
         const double xi = x[i], zi = z[i];
@@ -306,8 +329,8 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, NeighbourRecords &records
 #endif
         (terms.block(i, b), ...);
       }
-  }
-  return interactions;
+    return interactions;
+  });
 }
 
 /// Renormalised density gradient <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with

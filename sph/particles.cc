@@ -4,6 +4,39 @@
 
 namespace hyflume::sph {
 
+const std::vector<double> &ThreadBalance::shares(std::size_t nt)
+{
+  if (share_.size() != nt)
+    {
+      share_.assign(nt, 1.0 / static_cast<double>(nt));
+      seconds_.assign(nt, 0.0);
+    }
+  return share_;
+}
+
+void ThreadBalance::update()
+{
+  const std::size_t nt = share_.size();
+  if (nt < 2) return;
+  double total = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    {
+      // An empty run or a timer too coarse to tell says nothing: keep the shares.
+      if (!(seconds_[t] > 1e-7) || !(share_[t] > 0)) return;
+      total += share_[t] / seconds_[t];
+    }
+  // Half-way toward shares proportional to the rates, and no thread below a tenth of an equal
+  // share (a thread held up once by the system must not be starved for many sweeps after).
+  const double floor = 0.1 / static_cast<double>(nt);
+  double sum = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    {
+      share_[t] = std::max(floor, 0.5 * share_[t] + 0.5 * (share_[t] / seconds_[t]) / total);
+      sum += share_[t];
+    }
+  for (double &s : share_) s /= sum;
+}
+
 void ParticleSet::resize(std::size_t n)
 {
   for (auto *v : {&x, &z, &u, &w, &rho, &mass, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest, &x0, &z0, &p, &vol, &prho2, &prho2_push, &uv, &wv, &ax, &az, &drho,

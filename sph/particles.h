@@ -35,6 +35,36 @@ private:
   std::size_t offset_ = 0;
 };
 
+/// The share of the fluid each thread takes in a fluid sweep, fed back from the threads' timings
+/// of the sweeps before: a thread's rate is its share over the seconds it took, and the next
+/// shares move half-way to shares proportional to the rates (the half damps the noise of single
+/// timings). Equal shares suit equal cores on uniform work; fed-back shares also balance a
+/// free-surface run (fewer neighbours per particle) against the bulk, and cores of unequal speed
+/// (hybrid cores; a virtual machine whose host keeps one vCPU busier). The shares change only
+/// which thread evaluates a particle, never the sum it evaluates, so results do not depend on them.
+class ThreadBalance
+{
+public:
+  /// The shares of a team of nt threads: equal at the first call and whenever nt changes.
+  const std::vector<double> &shares(std::size_t nt);
+  /// Thread t took `seconds` over its share (each thread of the team writes its own slot).
+  void record(std::size_t t, double seconds) { seconds_[t] = seconds; }
+  /// Moves the shares toward the measured rates; call once after every thread has recorded.
+  void update();
+
+private:
+  std::vector<double> share_, seconds_;
+};
+
+/// Scratch state of the sweeps that lives from one sweep to the next: the neighbour records, and
+/// the thread shares of the fluid sweeps and of the wall extrapolation (their costs per particle
+/// differ, so each has its own).
+struct SweepScratch
+{
+  NeighbourRecords records;
+  ThreadBalance fluid_balance, wall_balance;
+};
+
 struct ParticleSet
 {
   // Persistent state: permuted by reorder().
@@ -68,7 +98,7 @@ struct ParticleSet
   std::vector<double> shift_x, shift_z; // particle-shifting direction (-grad C, projected at the surface)
   std::vector<double> wall_u, wall_w;   // wall particles: velocity of the wall itself
   std::vector<double> wall_ax, wall_az; // wall particles: acceleration of the wall
-  NeighbourRecords records;             // scratch of the fluid sweeps
+  SweepScratch sweep;                   // scratch of the sweeps (records, thread shares)
 
   std::size_t size() const { return x.size(); }
   std::size_t n_fluid = 0, n_wall = 0;
