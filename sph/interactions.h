@@ -211,15 +211,19 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
     return sl;
   }();
   const std::size_t n = ps.size();
-  const double *x = ps.x.data(), *z = ps.z.data(), *vol = ps.vol.data(), *rho = ps.rho.data();
-  const ParticleKind *kind = ps.kind.data();
-  const double *optional_source[n_optional_fields] = {ps.prho2.data(), ps.uv.data(), ps.wv.data(),
-                                                      ps.gx.data(), ps.gz.data()};
-  [[maybe_unused]] double *rec = nullptr;
+  // The optional fields by pointer, for the record fill and the sweep.
+  auto optional_sources = [&ps] {
+    return std::array<const double *, n_optional_fields>{ps.prho2.data(), ps.uv.data(), ps.wv.data(),
+                                                         ps.gx.data(), ps.gz.data()};
+  };
   if constexpr (use_records)
     {
       scratch.records.resize(n);
-      rec = scratch.records.data();
+      double *rec = scratch.records.data();
+      const double *x = ps.x.data(), *z = ps.z.data(), *vol = ps.vol.data(), *rho = ps.rho.data();
+      const double *u = ps.u.data(), *w = ps.w.data();
+      const ParticleKind *kind = ps.kind.data();
+      const auto optional_source = optional_sources();
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
@@ -228,8 +232,8 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
           line[1] = z[i];
           line[2] = kind[i] == ParticleKind::fluid ? vol[i] : -vol[i];
           line[3] = rho[i];
-          line[4] = ps.u[i];
-          line[5] = ps.w[i];
+          line[4] = u[i];
+          line[5] = w[i];
           line[6] = slots[0] >= 0 ? optional_source[slots[0]][i] : 0.0;
           line[7] = slots[1] >= 0 ? optional_source[slots[1]][i] : 0.0;
         }
@@ -238,10 +242,26 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
   // Each thread takes one contiguous run of the cell-sorted particles: its neighbours' records
   // then stay in its own core's cache (interleaved chunks of 128 particles ran 1.25-1.35 times
   // slower on two threads at H/dp = 120). The runs hold the fluid shares of scratch.fluid_balance,
-  // fed back from each thread's time in the sweeps before.
-  return for_each_balanced_run(kind, n, ParticleKind::fluid, scratch.fluid_balance, [&](std::size_t first, std::size_t last) {
+  // fed back from each thread's time in the sweeps before. This is for_each_balanced_run written
+  // out: the sweep as the helper's lambda body ran 3-5 % slower (H/dp = 60, side by side).
+  std::vector<std::size_t> part;
+  ThreadBalance &balance = scratch.fluid_balance;
+  std::size_t interactions = 0;
+#pragma omp parallel reduction(+ : interactions)
+  {
+#pragma omp single
+    part = kind_partition(ps.kind.data(), n, ParticleKind::fluid,
+                          balance.shares(static_cast<std::size_t>(omp_get_num_threads())));
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const double started = omp_get_wtime();
+    const std::size_t first = part[t], last = part[t + 1];
     const Kernel kernel = kernel_ref; // a local copy: its constants stay in registers
     const double R2 = kernel.radius * kernel.radius;
+    const double *x = ps.x.data(), *z = ps.z.data();
+    [[maybe_unused]] const double *vol = ps.vol.data(), *rho = ps.rho.data(); // without records
+    const ParticleKind *kind = ps.kind.data();
+    const auto optional_source = optional_sources();
+    [[maybe_unused]] const double *rec = scratch.records.data();
     PairBlock b;
 #if !HYFLUME_NEIGHBOUR_RECORDS
     // The terms read the particle arrays at j.
@@ -250,7 +270,6 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
     b.w = ps.w.data();
     for (int f = 0; f < n_optional_fields; ++f) b.opt[f] = optional_source[f];
 #endif
-    std::size_t interactions = 0;
     for (std::size_t i = first; i < last; ++i)
       {
         if (kind[i] != ParticleKind::fluid) continue;
@@ -329,8 +348,10 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
 #endif
         (terms.block(i, b), ...);
       }
-    return interactions;
-  });
+    balance.record(t, omp_get_wtime() - started);
+  }
+  balance.update();
+  return interactions;
 }
 
 /// Renormalised density gradient <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j with
