@@ -71,6 +71,11 @@ void declare_sph_parameters(ParameterHandler &prm)
           "and particles off the walls; projected on the tangent at the free surface.");
   declare(prm, "Maximum shift", "0.1", Patterns::Double(0, 1), "-",
           "Largest shift of a particle in one step, as a fraction of the particle spacing.");
+  declare(prm, "Splash without tension", "true", Patterns::Bool(), "-",
+          "Splash whose renormalisation matrix is nearly singular (lambda < 0.001: a lone particle, "
+          "a pair, a single file, a clump collapsing to a point) keeps rho >= rho0, so that it "
+          "carries no tension and cannot pull itself into a clump that explodes on a wall. Needs "
+          "the density gradient (Delta > 0 or particle shifting).");
   declare(prm, "Wall velocity", "no_slip", Patterns::Selection("no_slip|free_slip"), "-",
           "Velocity condition of the dummy-particle walls in the viscous term.");
   declare(prm, "Wall model", "dummy", Patterns::Selection("dummy|ghost"), "-",
@@ -247,6 +252,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.xsph_epsilon = prm.get_double("XSPH epsilon");
   c.shifting = prm.get_bool("Particle shifting");
   c.shifting_max = prm.get_double("Maximum shift");
+  c.splash_without_tension = prm.get_bool("Splash without tension");
   c.wall_condition = prm.get("Wall velocity") == "no_slip" ? sph::WallVelocityCondition::no_slip
                                                              : sph::WallVelocityCondition::free_slip;
   c.wall_layers = prm.get_integer("Wall layers");

@@ -160,6 +160,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["particle_steps_per_second"] = wall > 0 ? double(ps.n_fluid) * st.steps / wall : 0.0;
   run["particle_force_evaluations_per_second"] = wall > 0 ? st.particle_force_evaluations / wall : 0.0;
   run["neighbour_rebuilds"] = st.neighbour_rebuilds;
+  run["splash_density_floorings"] = st.splash_floorings;
+  run["spilled_particles"] = st.spilled_particles;
+  run["spilled_mass"] = st.spilled_mass;
   run["neighbour_search_share"] = st.seconds_total > 0 ? st.seconds_neighbour / st.seconds_total : 0.0;
   run["time_shares"] = {{"neighbour_search", st.seconds_neighbour / std::max(wall, 1e-9)},
                         {"walls", st.seconds_walls / std::max(wall, 1e-9)},

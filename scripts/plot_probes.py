@@ -44,7 +44,7 @@ def plot_zhou(d, info, out):
         ax.plot(exp[list(exp)[0]], exp[list(exp)[1]], "k.", ms=4, label="experiment (Buchner 2002)")
         if name in d:
             ax.plot(T, d[name] / (rho * g * H), color="tab:blue", lw=0.8, label=f"hyflume {name} (point)")
-        for variant, style in ((f"{name}_greco", "tab:red"), (f"{name}_face", "tab:orange")):
+        for variant, style in ((f"{name}_face", "tab:orange"),):
             if variant in d:
                 ax.plot(T, d[variant] / (rho * g * H), color=style, lw=0.6, alpha=0.8, label=f"hyflume {variant}")
         ax.set_ylabel(rf"$p_{{{name[1]}}}/(\rho g H)$")

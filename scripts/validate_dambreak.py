@@ -154,16 +154,26 @@ def main():
         "mean_P1_3_5": window_mean(mar1["T_t_sqrt_g_over_H"][mar_ok], mar1["h320"][mar_ok], 3, 5)}
     zruns = {}
     norm = 1000 * G * H_ZHOU
+    # The case file's probes plus points up the right wall, for the mean pressure profile over the
+    # window (where along the wall the simulated pressure takes the experiment's mean).
+    case_probes = ("P1: 3.22, 0.160; P2: 3.22, 0.584; P1_face: 3.22, 0.1555, 3.22, 0.1645; "
+                   "P2_face: 3.22, 0.5795, 3.22, 0.5885")
+    profile_z = [0.01, 0.02, 0.04, 0.06, 0.08, 0.10, 0.12, 0.14, 0.16, 0.18, 0.20, 0.24, 0.28, 0.32]
+    probe_set = "Probes/Pressure=" + case_probes + "".join(
+        f"; wall_{1000 * z:.0f}mm: 3.22, {z}" for z in profile_z)
     for n in res_zh:
         out = os.path.join(a.work, f"zhou_{n}")
         info = run(a.build, "dambreak_zhou.prm", out,
-                   [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0"])
+                   [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0", probe_set])
         d = probes(out)
         T = d["t"] * np.sqrt(G / H_ZHOU)
         zruns[n] = (T, d)
         r = {"status": info["status"], "wall_seconds": info.get("wall_seconds"),
-             "fluid_particles": info["particles"]["fluid"], "steps": info.get("steps")}
-        for probe in ("P1", "P1_face", "P1_greco"):
+             "fluid_particles": info["particles"]["fluid"], "steps": info.get("steps"),
+             "spilled_particles": info.get("spilled_particles"), "spilled_mass": info.get("spilled_mass")}
+        r["wall_profile_mean_3_5"] = [[z, window_mean(T, d[f"wall_{1000 * z:.0f}mm"] / norm, 3, 5)]
+                                      for z in profile_z]
+        for probe in ("P1", "P1_face"):
             p = d[probe] / norm
             r[probe] = {"impact_T": impact_time(T, p), "mean_3_5": window_mean(T, p, 3, 5)}
             r[probe]["impact_error"] = r[probe]["impact_T"] / exp_impact - 1
@@ -178,9 +188,6 @@ def main():
         for n, color in zip(res_zh, ("tab:orange", "tab:blue")):
             T, d = zruns[n]
             ax.plot(T, d[name] / norm, color=color, lw=0.7, label=f"hyflume {name} (point), H/dp = {n}")
-        T, d = zruns[res_zh[-1]]
-        ax.plot(T, d[name + "_greco"] / norm, color="tab:red", lw=0.7, alpha=0.8,
-                label=f"hyflume {name}_greco (sensor below the centre), H/dp = {res_zh[-1]}")
         ax.set_ylabel(rf"$p_{name[1]}/(\rho g H)$")
         ax.set_ylim(-0.5, 1.6 if name == "P1" else 0.8)
         ax.grid(alpha=0.3)
@@ -189,6 +196,23 @@ def main():
     axes[1].set_xlabel(r"$T = t\sqrt{g/H}$")
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "zhou_pressure.png"), dpi=120)
+    plt.close(fig)
+
+    # Mean pressure up the right wall over 3 <= T <= 5 against the experiment's and Marrone et al.'s
+    # mean at the sensor centre.
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for n, color in zip(res_zh, ("tab:orange", "tab:blue")):
+        prof = np.array(results["zhou"][str(n)]["wall_profile_mean_3_5"])
+        ax.plot(prof[:, 1], prof[:, 0], "o-", color=color, ms=3, label=f"hyflume, H/dp = {n}")
+    ax.plot([exp_mean], [0.16], "ks", label="experiment (Buchner 2002), P1")
+    ax.plot([results["zhou"]["marrone_h320"]["mean_P1_3_5"]], [0.16], "g^",
+            label=r"Marrone et al. 2011 $\delta$-SPH, P1")
+    ax.set_xlabel(r"mean $p/(\rho g H)$ over $3 \leq t\sqrt{g/H} \leq 5$")
+    ax.set_ylabel("z on the right wall [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "zhou_wall_profile.png"), dpi=120)
     plt.close(fig)
 
     # --- Pressure noise: delta-SPH against plain WCSPH -------------------------------------------

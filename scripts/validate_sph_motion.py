@@ -421,7 +421,11 @@ def spheric10(build, threads):
                  "experiment about the centre of the tank bottom; pressure at the left-wall sensor (z = 93 mm).",
                  rows, "The experimental peaks are the largest pressures in four windows, one per impact on the "
                  "left wall; the SPH peak is the largest within 0.4 s of it. The impact times agree; the SPH "
-                 "impact pressures are 2 to 4 times the experiment's: single-phase weakly compressible SPH "
+                 "impact pressures are 2 to 4 times the experiment's (5 ms average) and scatter by a factor "
+                 "of two between runs that differ in round-off only: +120 % before stop 12 (one thread), +259 % "
+                 "at stop 13 with the splash floor off and +298 % with it on (two threads); a floor for all "
+                 "splash with lambda < 0.1 gave +961 %, so only collapsing splash (lambda < 0.001) is "
+                 "floored (docs/theory.md, Splash). Single-phase weakly compressible SPH "
                  "has no air cushion and its impact rings acoustically at c0 = 22.3 m/s (negative spikes to "
                  "-55 kPa); dp = 3 mm (31 particles over the filling depth). An earlier run stopped at 5.0 s on "
                  "a splash particle in the lid corner (rho = 274 kg/m^3, 23 m/s): the dummy particles of the "

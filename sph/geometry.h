@@ -14,8 +14,9 @@ namespace hyflume::sph {
 /// particle records the closest point of the tank surface, used to mirror velocities.
 ParticleSet build_particles(const SphConfig &config, const TaitEquationOfState &eos);
 
-/// The region particles may occupy: the tank with its wall layers and, for an open tank, head room
-/// above the walls. A particle outside it has escaped (a numerical failure).
+/// The box of the neighbour grid: the tank with its wall layers and, for an open tank, head room
+/// above the walls. A particle beside or below it has escaped (a numerical failure); above an open
+/// tank it is splash in flight, kept in the grid's top cells until it falls back.
 Box domain_box(const SphConfig &config);
 
 } // namespace hyflume::sph

@@ -474,7 +474,7 @@ struct DensityGradientTerm
     const double tr = bxx + bzz, lmin = 0.5 * tr - std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
     lambda[i] = lmin;
     // Too few neighbours (a splash droplet) to invert: no gradient correction there.
-    if (lmin < 0.1)
+    if (lmin < lone_particle_lambda)
       {
         gx[i] = gz[i] = 0;
         return;

@@ -96,7 +96,7 @@ void ParticleSet::reorder(const std::vector<std::uint32_t> &perm)
 {
   // Only the state that lives across steps moves; derived fields are recomputed before use.
   for (auto *v : {&x, &z, &u, &w, &rho, &mass, &fluid, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest,
-                  &drho, &xsph_u, &xsph_w, &wall_u, &wall_w, &wall_ax, &wall_az})
+                  &drho, &xsph_u, &xsph_w, &lambda, &wall_u, &wall_w, &wall_ax, &wall_az})
     permute(*v, perm, scratch_);
   std::vector<ParticleKind> tk;
   permute(kind, perm, tk);

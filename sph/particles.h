@@ -17,6 +17,15 @@ enum GhostMirror : std::uint8_t { mirror_left = 1, mirror_right = 2, mirror_bott
 /// One 64-byte line of 8 doubles per particle, 64-byte aligned: the fields a fluid sweep reads
 /// from each neighbour, written before the sweep (for_each_fluid_pair, sph/interactions.h) so that
 /// a neighbour costs one cache-line load instead of one gather per field.
+/// A fluid particle whose renormalisation-matrix eigenvalue lambda (ParticleSet::lambda) is below
+/// this has too few neighbours to invert the matrix: a splash droplet. The density gradient skips
+/// its correction and the splash density floor keeps it out of tension.
+inline constexpr double lone_particle_lambda = 0.1;
+/// Below this lambda the renormalisation matrix is (nearly) singular: a lone particle, a pair, a
+/// single file or a clump collapsing to a point. Such splash carries no tension
+/// (Simulation::floor_splash_density).
+inline constexpr double splash_floor_lambda = 0.001;
+
 class NeighbourRecords
 {
 public:
@@ -94,7 +103,8 @@ struct ParticleSet
   std::vector<double> gx, gz;     // renormalised density gradient <grad rho>^L
   std::vector<double> xsph_u, xsph_w; // XSPH velocity correction (eq. 3.33)
   std::vector<double> lambda;         // smallest eigenvalue of the renormalisation matrix (1 inside,
-                                      // about 1/2 at the free surface, 0 for an isolated particle)
+                                      // about 1/2 at the free surface, 0 for an isolated particle),
+                                      // kept across steps for the splash density floor
   std::vector<double> shift_x, shift_z; // particle-shifting direction (-grad C, projected at the surface)
   std::vector<double> wall_u, wall_w;   // wall particles: velocity of the wall itself
   std::vector<double> wall_ax, wall_az; // wall particles: acceleration of the wall

@@ -48,12 +48,13 @@ std::string to_string(KernelType type)
 }
 
 Simulation::Simulation(const SphConfig &config)
-  : config_(config), scheme_(config), box_(domain_box(config))
+  : config_(config), scheme_(config), box_(domain_box(config)), open_top_(!config.tank_closed_top)
 {
   if (!(config.dp > 0) || !(config.sound_speed > 0))
     throw std::invalid_argument("particle spacing and sound speed must be positive");
   ps_ = build_particles(config_, scheme_.eos());
   if (ps_.n_fluid == 0) throw std::invalid_argument("the fluid region holds no particle");
+  ps_.lambda.assign(ps_.size(), 1.0); // no particle is splash before the first gradient sweep
   // Rigid bodies: 0 the tank, 1 the wavemaker paddle (pivot: the face at the bottom, or the hinge).
   bodies_.push_back({config_.tank_pivot_x, config_.tank_pivot_z, config_.tank_motion, {}});
   if (config_.wavemaker.type != WavemakerType::none)
@@ -77,14 +78,20 @@ void Simulation::rebuild_neighbours()
   const auto t0 = Clock::now();
   if (config_.wall_model == WallModel::ghost) regenerate_ghosts();
   const std::size_t outside = grid_.sort(ps_.x, ps_.z, perm_);
-  if (outside > 0) check_health(); // reports the escaped particle
+  // Particles outside the grid's box sit in its edge cells. Above an open tank that is splash in
+  // flight (it falls back); anywhere else it has escaped, which check_health reports.
+  if (outside > 0) check_health();
 
   ps_.reorder(perm_);
   grid_.index_sorted(ps_.x, ps_.z);
   if (config_.wall_model == WallModel::ghost)
     {
       // Sources by id: fluid ids are the original indices, below every ghost id.
-      std::vector<std::uint32_t> index_of(ps_.size(), 0);
+      // (Sized by the largest id: spilled fluid may have left gaps below the ghost ids.)
+      std::uint32_t max_id = 0;
+      for (std::size_t i = 0; i < ps_.size(); ++i)
+        if (ps_.kind[i] == ParticleKind::fluid) max_id = std::max(max_id, ps_.id[i]);
+      std::vector<std::uint32_t> index_of(static_cast<std::size_t>(max_id) + 1, 0);
       for (std::size_t i = 0; i < ps_.size(); ++i)
         if (ps_.kind[i] == ParticleKind::fluid) index_of[ps_.id[i]] = static_cast<std::uint32_t>(i);
       ghosts_.clear();
@@ -177,6 +184,7 @@ void Simulation::step()
       ScopedTimer timer(stats_.seconds_motion);
       apply_damping(dt);
     }
+  remove_spilled_fluid();
   dt_ = dt;
   time_ += dt;
   ++stats_.steps;
@@ -207,6 +215,7 @@ void Simulation::step_symplectic(double dt)
       }
   };
   drift(true);
+  floor_splash_density();
   move_walls(time_ + hdt);
   scheme_.equation_of_state(ps);
   apply_wall_boundary();
@@ -231,6 +240,7 @@ void Simulation::step_symplectic(double dt)
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i)
     if (ps.kind[i] == ParticleKind::fluid) ps.rho[i] += hdt * ps.drho[i];
+  floor_splash_density();
   ++stats_.force_evaluations;
   stats_.particle_force_evaluations += ps.n_fluid;
 }
@@ -267,7 +277,79 @@ void Simulation::step_rk4(double dt)
               (*y[q])[i] = last ? y0_[q][i] + dt / 6.0 * acc_[q][i] : y0_[q][i] + c * k[q];
             }
         }
+      floor_splash_density();
     }
+}
+
+void Simulation::floor_splash_density()
+{
+  // A droplet in air is at the ambient pressure. In SPH its continuity density falls as it
+  // stretches in flight, and the Tait tension then pulls its few particles together into a clump
+  // a fifth of dp across, where the kernel force vanishes, which explodes when it meets a wall
+  // (docs/validation/dambreak, "Splash": the t = 1.57 s failure of the H/dp = 60 Zhou run). Such a
+  // clump, like a lone particle, a pair or a single file, has a (nearly) singular renormalisation
+  // matrix: lambda ~ sum_j V_j F_ij r_ij^2 vanishes as the particles close up. Below
+  // splash_floor_lambda its density is kept at rho0 or above at every density update, the
+  // predicted half step included, so that its pressure is never negative when the forces are
+  // evaluated (as the free-surface density reinitialisation of SPHinXsys). The threshold is far
+  // below lone_particle_lambda on purpose: flooring every particle with lambda < 0.1 (droplets of
+  // a few particles, thin films) also ran the main job through, but raised the SPHERIC 10 impact
+  // peaks from +259 % to +961 % (5 ms average) by taking the tension out of every thin sheet;
+  // at 0.001 they are +298 %, within the run-to-run scatter. Mass lives on the particles and is
+  // untouched. lambda comes from the last density-gradient sweep (delta > 0 or shifting).
+  if (!config_.splash_without_tension || !(config_.delta > 0 || config_.shifting)) return;
+  const double lone = splash_floor_lambda;
+  const std::size_t n = ps_.size();
+  const double rho0 = config_.rho0;
+  std::size_t raised = 0;
+#pragma omp parallel for schedule(static) reduction(+ : raised)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps_.kind[i] == ParticleKind::fluid && ps_.lambda[i] < lone && ps_.rho[i] < rho0)
+      {
+        ps_.rho[i] = rho0;
+        ++raised;
+      }
+  stats_.splash_floorings += raised;
+}
+
+void Simulation::remove_spilled_fluid()
+{
+  // Over an open tank, water thrown beyond the outer face of a side wall above its rim falls
+  // outside the tank: it has spilled (overtopping), which is physics, not a numerical failure.
+  // It is taken out of the run and counted (run.json: spilled_particles, spilled_mass), as
+  // DualSPHysics excludes the particles that leave its domain. Splash above the tank stays in
+  // (it falls back); fluid beside or below the tank under the rim has leaked through a wall and
+  // stops the run in check_health. Judged in the tank's rest frame, so a moving tank spills
+  // over its own rim.
+  if (!open_top_) return;
+  const double L = config_.tank_length, H = config_.tank_height, t = config_.layers() * config_.dp;
+  const Body &tank = bodies_[0];
+  const std::size_t n = ps_.size();
+  auto spilled = [&](std::size_t i) {
+    if (ps_.kind[i] != ParticleKind::fluid) return false;
+    double x = ps_.x[i], z = ps_.z[i];
+    if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, x, z);
+    return z > H && (x < -t || x > L + t);
+  };
+  std::size_t count = 0;
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (std::size_t i = 0; i < n; ++i)
+    if (spilled(i)) ++count;
+  if (count == 0) return;
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n - count);
+  for (std::size_t i = 0; i < n; ++i)
+    if (spilled(i))
+      {
+        ++stats_.spilled_particles;
+        stats_.spilled_mass += ps_.mass[i];
+      }
+    else
+      keep.push_back(static_cast<std::uint32_t>(i));
+  ps_.reorder(keep);
+  ps_.resize(keep.size());
+  ps_.count_kinds();
+  rebuild_neighbours();
 }
 
 void Simulation::apply_shifting()
@@ -616,7 +698,7 @@ void Simulation::check_health()
         why = 2; // compression blow-up (expansion is bounded by the equation of state)
       else if (v2 > c0 * c0)
         why = 3;
-      else if (!box_.contains(ps_.x[i], ps_.z[i]))
+      else if (!in_domain(ps_.x[i], ps_.z[i]))
         why = 4;
       if (why)
         {
@@ -642,8 +724,13 @@ void Simulation::check_health()
     os << " (rho/rho0 - 1 > " << config_.max_density_deviation << ")";
   if (reason == 3) os << " (c0 = " << c0 << " m/s)";
   if (reason == 4)
-    os << " (domain x in [" << box_.xmin << ", " << box_.xmax << "], z in [" << box_.zmin << ", "
-       << box_.zmax << "])";
+    {
+      os << " (domain x in [" << box_.xmin << ", " << box_.xmax << "], z in [" << box_.zmin << ", ";
+      if (open_top_)
+        os << "inf): over an open tank only the sides and the bottom bound it)";
+      else
+        os << box_.zmax << "])";
+    }
   throw NumericalFailure(os.str());
 }
 

@@ -30,6 +30,9 @@ struct RunStatistics
                                               // summed over all sweeps
   std::size_t neighbour_rebuilds = 0;
   std::size_t wall_reflections = 0;           // fluid particles put back out of a wall (safety net)
+  std::size_t splash_floorings = 0;           // density updates of splash particles raised to rho0
+  std::size_t spilled_particles = 0;          // fluid thrown over the rim of an open tank, taken out
+  double spilled_mass = 0;                    // their mass [kg/m]
   double seconds_neighbour = 0;               // wall time in sorting and list building
   double seconds_walls = 0;                   // dummy-particle extrapolation
   double seconds_motion = 0;                  // moving the walls (rigid motions) and the damping zone
@@ -90,6 +93,13 @@ private:
   void step_rk4(double dt);
   void check_health();
   void apply_shifting();
+  void floor_splash_density();
+  void remove_spilled_fluid();
+  /// The region fluid may occupy (geometry.h domain_box), without an upper bound over an open tank.
+  bool in_domain(double x, double z) const
+  {
+    return x >= box_.xmin && x <= box_.xmax && z >= box_.zmin && (open_top_ || z <= box_.zmax);
+  }
   void keep_fluid_out_of_walls();
   void apply_damping(double dt);
   bool walls_move() const;
@@ -121,6 +131,7 @@ private:
   DeltaSphScheme scheme_;
   ParticleSet ps_;
   Box box_;
+  bool open_top_ = false;
   // Cells of R (1 + skin)/2: the 5x5 block around a particle holds 2.0 (1 + skin)^2 candidates per
   // neighbour inside the support R, against 2.9 (1 + skin)^2 for a 3x3 block of R (1 + skin) cells.
   static constexpr int grid_reach = 2;

@@ -56,7 +56,7 @@ d = sys.argv[1]
 r = json.load(open(os.path.join(d, "run.json")))
 assert r["status"] == "failed", r["status"]
 m = r["message"]
-for word in ("escaped the domain", "t = ", "step", "(x, z)"):
+for word in ("density blow-up", "t = ", "step", "(x, z)"):
     assert word in m, (word, m)
 rows = list(csv.reader(open(os.path.join(d, "probes.csv"))))
 assert len(rows) > 5 and all(len(x) == len(rows[0]) for x in rows), "probes.csv not readable"

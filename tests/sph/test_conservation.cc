@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace hyflume::sph;
 
@@ -75,18 +76,13 @@ TEST(Conservation, LinearMomentumOfFreeFluid)
 
 TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)
 {
-  // A drop thrown upward out of an open tank leaves the domain: NumericalFailure names it.
+  // Fluid beside the tank below its rim can only have leaked through a wall: NumericalFailure
+  // names it, with the time, the step and the place.
   SphConfig c = small_dam_break(TimeIntegrator::symplectic);
-  c.fluid_blocks = {{0.6, 0.3, 1.0, 0.5}};
-  c.sound_speed = 80;
-  c.initial_velocity = [](double, double, double &u, double &w) {
-    u = 0;
-    w = 12.0;
-  };
-  Simulation sim(c);
+  c.fluid_blocks.push_back({1.76, 0.3, 1.84, 0.38}); // beyond the right wall layers (x > 1.7 m)
   try
     {
-      while (sim.time() < 2.0) sim.step();
+      Simulation sim(c);
       FAIL() << "no failure reported";
     }
   catch (const NumericalFailure &e)
@@ -97,4 +93,159 @@ TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)
       EXPECT_NE(msg.find("step"), std::string::npos) << msg;
       EXPECT_NE(msg.find("(x, z)"), std::string::npos) << msg;
     }
+}
+
+TEST(Failure, DensityBlowUpStopsTheRunWithWhereAndWhen)
+{
+  // A drop thrown down onto the bottom at 12 m/s with c0 = 80 m/s is compressed by about
+  // v/c0 = 15 %, beyond an allowed deviation of 5 %: a density blow-up, named.
+  SphConfig c = small_dam_break(TimeIntegrator::symplectic);
+  c.fluid_blocks = {{0.6, 0.3, 1.0, 0.5}};
+  c.sound_speed = 80;
+  c.max_density_deviation = 0.05;
+  c.hydrostatic_initial_pressure = false;
+  c.initial_velocity = [](double, double, double &u, double &w) {
+    u = 0;
+    w = -12.0;
+  };
+  Simulation sim(c);
+  try
+    {
+      while (sim.time() < 0.1) sim.step();
+      FAIL() << "no failure reported";
+    }
+  catch (const NumericalFailure &e)
+    {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("density blow-up"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+      EXPECT_NE(msg.find("(x, z)"), std::string::npos) << msg;
+    }
+}
+
+TEST(Splash, DropThrownOverTheRimSpillsAndIsCounted)
+{
+  // A drop thrown over the right wall of an open tank falls outside it: it is taken out of the
+  // run and counted, and the mass in the tank plus the spilled mass stays the initial mass.
+  SphConfig c = small_dam_break(TimeIntegrator::symplectic);
+  c.fluid_blocks = {{0.0, 0.0, 0.4, 0.2}, {0.9, 0.7, 1.1, 0.8}}; // a small dam break, and the drop
+  c.sound_speed = 80;
+  c.hydrostatic_initial_pressure = false;
+  c.initial_velocity = [](double x, double, double &u, double &w) {
+    u = x > 0.8 ? 8.0 : 0.0;
+    w = x > 0.8 ? 8.0 : 0.0; // its lowest front corner clears the rim by 0.17 m, twice the support
+  };
+  Simulation sim(c);
+  const double m0 = sim.integrals().mass;
+  const std::size_t n0 = sim.particles().n_fluid;
+  while (sim.time() < 0.5) ASSERT_NO_THROW(sim.step());
+  const auto &st = sim.statistics();
+  EXPECT_EQ(st.spilled_particles, 50u); // the whole 10 x 5 drop, none of the other water
+  EXPECT_EQ(sim.particles().n_fluid + st.spilled_particles, n0);
+  EXPECT_NEAR(sim.integrals().mass + st.spilled_mass, m0, 1e-12 * m0);
+}
+
+TEST(Splash, DropThrownAboveAnOpenTankFliesBallisticallyAndIsKept)
+{
+  // Above an open tank there is no ceiling: a drop thrown upward at 12 m/s climbs 7.3 m, far
+  // above the grid's box (1.5 m), and falls back. Its particles interact only among themselves,
+  // pairwise antisymmetrically, so the total momentum follows gravity alone, P_z(t) = P_z(0) - M g t
+  // (the analytic ballistic reference), to round-off.
+  SphConfig c = small_dam_break(TimeIntegrator::symplectic);
+  c.fluid_blocks = {{0.6, 0.3, 1.0, 0.5}};
+  c.sound_speed = 80;
+  c.hydrostatic_initial_pressure = false;
+  const double w0 = 12.0;
+  c.initial_velocity = [w0](double, double, double &u, double &w) {
+    u = 0;
+    w = w0;
+  };
+  Simulation sim(c);
+  auto momentum_z = [&](double &mass, double &zmax) {
+    const auto &ps = sim.particles();
+    double pz = 0;
+    mass = 0;
+    zmax = -1e300;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::fluid)
+        {
+          pz += ps.mass[i] * ps.w[i];
+          mass += ps.mass[i];
+          zmax = std::max(zmax, ps.z[i]);
+        }
+    return pz;
+  };
+  double mass, zmax, highest = 0;
+  const double pz0 = momentum_z(mass, zmax);
+  ASSERT_NEAR(pz0, mass * w0, 1e-12 * mass * w0);
+  while (sim.time() < 1.6) // past the apex (t = 1.22 s), still in the air
+    {
+      ASSERT_NO_THROW(sim.step());
+      const double pz = momentum_z(mass, zmax);
+      highest = std::max(highest, zmax);
+      ASSERT_NEAR(pz, pz0 - mass * c.gravity * sim.time(), 1e-9 * pz0) << "t = " << sim.time();
+    }
+  EXPECT_GT(highest, 0.5 + w0 * w0 / (2 * c.gravity) - 0.1); // the top row reached the apex
+  EXPECT_LT(zmax, highest);                                   // and is on its way down
+}
+
+TEST(Splash, LoneDropletsCarryNoTension)
+{
+  // Two particles flying apart in free flight (no gravity, no walls in reach). In reality spray is
+  // at the ambient pressure and keeps flying apart; with the continuity density of SPH the pair
+  // goes into tension and pulls itself back together. A pair's renormalisation matrix is singular
+  // (lambda = 0), so splash without tension keeps its density at rho0 or above and its pressure
+  // p >= 0: the expansion does not slow down. Without it (the control) the pair turns round.
+  auto expansion_rate = [](bool no_tension, double &p_min) {
+    SphConfig c;
+    c.dp = 0.02;
+    c.gravity = 0;
+    c.tank_length = 4.0;
+    c.tank_height = 4.0;
+    c.fluid_blocks = {{2.0, 2.0, 2.04, 2.02}}; // 2 x 1 particles
+    c.hydrostatic_initial_pressure = false;
+    c.sound_speed = 20.0;
+    c.splash_without_tension = no_tension;
+    const double k = 2.0, xc = 2.02, zc = 2.01; // u = k (x - xc): radial expansion
+    c.initial_velocity = [=](double x, double z, double &u, double &w) {
+      u = k * (x - xc);
+      w = k * (z - zc);
+    };
+    Simulation sim(c);
+    auto rate = [&]() { // mean over the particles of (r - rc) . u / |r - rc|^2
+      const auto &ps = sim.particles();
+      double s = 0, cx = 0, cz = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == ParticleKind::fluid) { cx += ps.x[i]; cz += ps.z[i]; ++n; }
+      cx /= n;
+      cz /= n;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        if (ps.kind[i] == ParticleKind::fluid)
+          {
+            const double dx = ps.x[i] - cx, dz = ps.z[i] - cz;
+            s += (dx * ps.u[i] + dz * ps.w[i]) / (dx * dx + dz * dz) / n;
+          }
+      return s;
+    };
+    const double r0 = rate();
+    p_min = 1e300;
+    while (sim.time() < 0.01)
+      {
+        sim.step();
+        for (std::size_t i = 0; i < sim.particles().size(); ++i)
+          if (sim.particles().kind[i] == ParticleKind::fluid) p_min = std::min(p_min, sim.particles().p[i]);
+      }
+    // The expansion rate of free (ballistic) flight from t = 0 is k / (1 + k t): r grows linearly.
+    return rate() / (r0 / (1.0 + r0 * sim.time()));
+  };
+  double p_min_clip, p_min_free;
+  const double with_clip = expansion_rate(true, p_min_clip);
+  const double without = expansion_rate(false, p_min_free);
+  std::printf("expansion rate / ballistic: no tension %.4f, control %.4f; p min %.1f / %.1f Pa\n",
+              with_clip, without, p_min_clip, p_min_free);
+  EXPECT_GE(p_min_clip, 0.0);
+  EXPECT_NEAR(with_clip, 1.0, 0.01); // the ballistic expansion
+  EXPECT_LT(p_min_free, 0.0);
+  EXPECT_LT(without, 0.9); // the control: tension slows the droplet
 }
