@@ -14,9 +14,10 @@ namespace hyflume::sph {
 /// particle records the closest point of the tank surface, used to mirror velocities.
 ParticleSet build_particles(const SphConfig &config, const TaitEquationOfState &eos);
 
-/// The box of the neighbour grid: the tank with its wall layers and, for an open tank, head room
-/// above the walls. A particle beside or below it has escaped (a numerical failure); above an open
-/// tank it is splash in flight, kept in the grid's top cells until it falls back.
+/// The box of the neighbour grid: the tank with its wall layers and a margin of dp, for an open
+/// tank with head room above the walls; for a moving tank the union over its motion. Particles
+/// outside it sit in the edge cells (splash above an open tank, until it falls back); whether a
+/// particle has escaped is judged in the tank's frame (Simulation::in_domain).
 Box domain_box(const SphConfig &config);
 
 } // namespace hyflume::sph

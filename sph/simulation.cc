@@ -663,6 +663,17 @@ void Simulation::keep_fluid_out_of_walls()
   stats_.wall_reflections += count;
 }
 
+bool Simulation::in_domain(std::size_t i) const
+{
+  // The same region as domain_box (geometry.cc) for a tank at rest.
+  const Body &tank = bodies_[0];
+  double x = ps_.x[i], z = ps_.z[i];
+  if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, x, z);
+  const double m = config_.layers() * config_.dp + config_.dp;
+  return x >= -m && x <= config_.tank_length + m && z >= -m &&
+         (open_top_ || z <= config_.tank_height + m);
+}
+
 void Simulation::check_health()
 {
   const std::size_t n = ps_.size();
@@ -698,7 +709,7 @@ void Simulation::check_health()
         why = 2; // compression blow-up (expansion is bounded by the equation of state)
       else if (v2 > c0 * c0)
         why = 3;
-      else if (!in_domain(ps_.x[i], ps_.z[i]))
+      else if (!in_domain(i))
         why = 4;
       if (why)
         {
@@ -725,11 +736,13 @@ void Simulation::check_health()
   if (reason == 3) os << " (c0 = " << c0 << " m/s)";
   if (reason == 4)
     {
-      os << " (domain x in [" << box_.xmin << ", " << box_.xmax << "], z in [" << box_.zmin << ", ";
+      const double m = config_.layers() * config_.dp + config_.dp;
+      os << " (domain" << (bodies_[0].motion ? " in the tank frame" : "") << ": x in [" << -m << ", "
+         << config_.tank_length + m << "], z in [" << -m << ", ";
       if (open_top_)
         os << "inf): over an open tank only the sides and the bottom bound it)";
       else
-        os << box_.zmax << "])";
+        os << config_.tank_height + m << "])";
     }
   throw NumericalFailure(os.str());
 }

@@ -95,11 +95,10 @@ private:
   void apply_shifting();
   void floor_splash_density();
   void remove_spilled_fluid();
-  /// The region fluid may occupy (geometry.h domain_box), without an upper bound over an open tank.
-  bool in_domain(double x, double z) const
-  {
-    return x >= box_.xmin && x <= box_.xmax && z >= box_.zmin && (open_top_ || z <= box_.zmax);
-  }
+  /// Whether the fluid particle i is where fluid may be: the tank with its wall layers and a
+  /// margin of dp, in the tank's rest frame (a moving tank carries it), without a ceiling over an
+  /// open tank. Outside it, fluid has leaked through a wall.
+  bool in_domain(std::size_t i) const;
   void keep_fluid_out_of_walls();
   void apply_damping(double dt);
   bool walls_move() const;
