@@ -184,11 +184,11 @@ void Simulation::step()
       ScopedTimer timer(stats_.seconds_motion);
       apply_damping(dt);
     }
-  remove_spilled_fluid();
   dt_ = dt;
   time_ += dt;
   ++stats_.steps;
   check_health();
+  if (spill_pending_) remove_spilled_fluid();
   stats_.seconds_total += seconds_since(t0);
 }
 
@@ -204,18 +204,27 @@ void Simulation::step_symplectic(double dt)
   const std::size_t n = ps_.size();
   ParticleSet &ps = ps_;
   const double hdt = 0.5 * dt;
+  // The splash density floor (floor_splash_density) is applied inside the two density updates.
+  const bool floor = splash_floor_active();
+  const double rho0 = config_.rho0;
+  std::size_t raised = 0;
+  auto update_density = [&](std::size_t i) {
+    const double r = ps.rho[i] + hdt * ps.drho[i];
+    const bool lift = floor && r < rho0 && ps.lambda[i] < splash_floor_lambda;
+    ps.rho[i] = lift ? rho0 : r;
+    return lift ? 1u : 0u;
+  };
   auto drift = [&](bool with_density) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) reduction(+ : raised)
     for (std::size_t i = 0; i < n; ++i)
       {
         if (ps.kind[i] != ParticleKind::fluid) continue;
         ps.x[i] += hdt * (ps.u[i] + ps.xsph_u[i]);
         ps.z[i] += hdt * (ps.w[i] + ps.xsph_w[i]);
-        if (with_density) ps.rho[i] += hdt * ps.drho[i];
+        if (with_density) raised += update_density(i);
       }
   };
   drift(true);
-  floor_splash_density();
   move_walls(time_ + hdt);
   scheme_.equation_of_state(ps);
   apply_wall_boundary();
@@ -237,10 +246,10 @@ void Simulation::step_symplectic(double dt)
     ScopedTimer t(stats_.seconds_continuity);
     stats_.pair_interactions += scheme_.continuity(ps, grid_);
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) reduction(+ : raised)
   for (std::size_t i = 0; i < n; ++i)
-    if (ps.kind[i] == ParticleKind::fluid) ps.rho[i] += hdt * ps.drho[i];
-  floor_splash_density();
+    if (ps.kind[i] == ParticleKind::fluid) raised += update_density(i);
+  stats_.splash_floorings += raised;
   ++stats_.force_evaluations;
   stats_.particle_force_evaluations += ps.n_fluid;
 }
@@ -297,7 +306,8 @@ void Simulation::floor_splash_density()
   // peaks from +259 % to +961 % (5 ms average) by taking the tension out of every thin sheet;
   // at 0.001 they are +298 %, within the run-to-run scatter. Mass lives on the particles and is
   // untouched. lambda comes from the last density-gradient sweep (delta > 0 or shifting).
-  if (!config_.splash_without_tension || !(config_.delta > 0 || config_.shifting)) return;
+  // (The symplectic scheme applies it inside its density updates; RK4 calls this after each stage.)
+  if (!splash_floor_active()) return;
   const double lone = splash_floor_lambda;
   const std::size_t n = ps_.size();
   const double rho0 = config_.rho0;
@@ -321,18 +331,13 @@ void Simulation::remove_spilled_fluid()
   // (it falls back); fluid beside or below the tank under the rim has leaked through a wall and
   // stops the run in check_health. Judged in the tank's rest frame, so a moving tank spills
   // over its own rim.
-  if (!open_top_) return;
-  const double L = config_.tank_length, H = config_.tank_height, t = config_.layers() * config_.dp;
-  const Body &tank = bodies_[0];
+  // Found by check_health (Place::spilled), so it costs no pass of its own.
+  spill_pending_ = false;
   const std::size_t n = ps_.size();
   auto spilled = [&](std::size_t i) {
-    if (ps_.kind[i] != ParticleKind::fluid) return false;
-    double x = ps_.x[i], z = ps_.z[i];
-    if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, x, z);
-    return z > H && (x < -t || x > L + t);
+    return ps_.kind[i] == ParticleKind::fluid && locate(i) == Place::spilled;
   };
   std::size_t count = 0;
-#pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::size_t i = 0; i < n; ++i)
     if (spilled(i)) ++count;
   if (count == 0) return;
@@ -663,15 +668,17 @@ void Simulation::keep_fluid_out_of_walls()
   stats_.wall_reflections += count;
 }
 
-bool Simulation::in_domain(std::size_t i) const
+Simulation::Place Simulation::locate(std::size_t i) const
 {
   // The same region as domain_box (geometry.cc) for a tank at rest.
   const Body &tank = bodies_[0];
   double x = ps_.x[i], z = ps_.z[i];
   if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, x, z);
-  const double m = config_.layers() * config_.dp + config_.dp;
-  return x >= -m && x <= config_.tank_length + m && z >= -m &&
-         (open_top_ || z <= config_.tank_height + m);
+  const double L = config_.tank_length, H = config_.tank_height, t = config_.layers() * config_.dp;
+  if (open_top_ && z > H && (x < -t || x > L + t)) return Place::spilled;
+  const double m = t + config_.dp;
+  const bool inside = x >= -m && x <= L + m && z >= -m && (open_top_ || z <= H + m);
+  return inside ? Place::tank : Place::outside;
 }
 
 void Simulation::check_health()
@@ -687,7 +694,8 @@ void Simulation::check_health()
   const Body &tank = bodies_[0];
   const bool tank_moves = static_cast<bool>(tank.motion);
   const double xc = tank.x0 + tank.state.dx, zc = tank.z0 + tank.state.dz;
-#pragma omp parallel for schedule(static) reduction(max : vmax2, amax2)
+  bool spilled = false;
+#pragma omp parallel for schedule(static) reduction(max : vmax2, amax2) reduction(|| : spilled)
   for (std::size_t i = 0; i < n; ++i)
     {
       if (ps_.kind[i] != ParticleKind::fluid) continue;
@@ -709,8 +717,10 @@ void Simulation::check_health()
         why = 2; // compression blow-up (expansion is bounded by the equation of state)
       else if (v2 > c0 * c0)
         why = 3;
-      else if (!in_domain(i))
+      else if (const Place place = locate(i); place == Place::outside)
         why = 4;
+      else if (place == Place::spilled)
+        spilled = true;
       if (why)
         {
 #pragma omp critical
@@ -721,6 +731,7 @@ void Simulation::check_health()
     }
   max_speed_ = std::sqrt(vmax2);
   max_accel_ = std::sqrt(amax2);
+  spill_pending_ = spilled;
   if (bad < 0) return;
   const std::size_t i = static_cast<std::size_t>(bad);
   std::ostringstream os;

@@ -95,10 +95,16 @@ private:
   void apply_shifting();
   void floor_splash_density();
   void remove_spilled_fluid();
-  /// Whether the fluid particle i is where fluid may be: the tank with its wall layers and a
-  /// margin of dp, in the tank's rest frame (a moving tank carries it), without a ceiling over an
-  /// open tank. Outside it, fluid has leaked through a wall.
-  bool in_domain(std::size_t i) const;
+  /// Where a fluid particle is, judged in the tank's rest frame (a moving tank carries it):
+  /// in the tank with its wall layers and a margin of dp, without a ceiling over an open tank;
+  /// spilled, over the rim of an open tank and beyond the outer face of a side wall; or outside,
+  /// where it can only have leaked through a wall.
+  enum class Place { tank, spilled, outside };
+  Place locate(std::size_t i) const;
+  bool splash_floor_active() const
+  {
+    return config_.splash_without_tension && (config_.delta > 0 || config_.shifting);
+  }
   void keep_fluid_out_of_walls();
   void apply_damping(double dt);
   bool walls_move() const;
@@ -131,6 +137,7 @@ private:
   ParticleSet ps_;
   Box box_;
   bool open_top_ = false;
+  bool spill_pending_ = false; // check_health found spilled fluid: remove_spilled_fluid takes it out
   // Cells of R (1 + skin)/2: the 5x5 block around a particle holds 2.0 (1 + skin)^2 candidates per
   // neighbour inside the support R, against 2.9 (1 + skin)^2 for a 3x3 block of R (1 + skin) cells.
   static constexpr int grid_reach = 2;
