@@ -28,6 +28,14 @@ struct RigidPlacement
     x = x0 + dx + c * rx - s * rz;
     z = z0 + dz + s * rx + c * rz;
   }
+  /// The inverse: a current point back to the rest configuration (RigidState::rest_of without
+  /// evaluating cos and sin again, for loops over particles).
+  void rest_of(double x, double z, double &px, double &pz) const
+  {
+    const double rx = x - (x0 + dx), rz = z - (z0 + dz);
+    px = x0 + c * rx + s * rz;
+    pz = z0 - s * rx + c * rz;
+  }
 };
 
 struct RigidState

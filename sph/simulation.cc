@@ -56,11 +56,11 @@ Simulation::Simulation(const SphConfig &config)
   if (ps_.n_fluid == 0) throw std::invalid_argument("the fluid region holds no particle");
   ps_.lambda.assign(ps_.size(), 1.0); // no particle is splash before the first gradient sweep
   // Rigid bodies: 0 the tank, 1 the wavemaker paddle (pivot: the face at the bottom, or the hinge).
-  bodies_.push_back({config_.tank_pivot_x, config_.tank_pivot_z, config_.tank_motion, {}});
+  bodies_.push_back({config_.tank_pivot_x, config_.tank_pivot_z, config_.tank_motion, {}, {}});
   if (config_.wavemaker.type != WavemakerType::none)
     bodies_.push_back({config_.wavemaker.x0,
                        config_.wavemaker.type == WavemakerType::flap ? config_.wavemaker.hinge_z : 0.0,
-                       config_.wavemaker.motion, {}});
+                       config_.wavemaker.motion, {}, {}});
   move_walls(0.0);
   list_radius_ = scheme_.support_radius() * (1.0 + config_.skin);
   grid_.setup(box_, list_radius_, grid_reach);
@@ -405,7 +405,7 @@ void Simulation::move_walls(double t)
     if (bodies_[k].motion)
       {
         bodies_[k].state = bodies_[k].motion->at(t);
-        placements[k] = bodies_[k].state.placement(bodies_[k].x0, bodies_[k].z0);
+        placements[k] = bodies_[k].placement = bodies_[k].state.placement(bodies_[k].x0, bodies_[k].z0);
       }
   const std::size_t n = ps_.size();
   double vmax2 = 0;
@@ -460,7 +460,7 @@ void Simulation::regenerate_ghosts()
     {
       if (ps_.kind[i] != ParticleKind::fluid) continue;
       double px = ps_.x[i], pz = ps_.z[i];
-      if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, px, pz);
+      if (tank.motion) tank.placement.rest_of(ps_.x[i], ps_.z[i], px, pz);
       std::uint8_t mx = px < reach ? mirror_left : (L - px < reach ? mirror_right : 0);
       std::uint8_t mz = pz < reach ? mirror_bottom : (top && H - pz < reach ? mirror_top : 0);
       for (std::uint8_t m : {mx, mz, static_cast<std::uint8_t>(mx && mz ? mx | mz : 0)})
@@ -506,7 +506,7 @@ void Simulation::update_ghosts()
       const std::uint32_t gi = ghosts_[k], i = ghost_source_[gi];
       const std::uint8_t m = ps_.ghost_mirror[gi];
       double px = ps_.x[i], pz = ps_.z[i];
-      if (moving) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, px, pz);
+      if (moving) tank.placement.rest_of(ps_.x[i], ps_.z[i], px, pz);
       if (m & mirror_left) px = -px;
       if (m & mirror_right) px = 2 * L - px;
       if (m & mirror_bottom) pz = -pz;
@@ -584,7 +584,7 @@ void Simulation::apply_damping(double dt)
       double xr = ps_.x[i], zr = ps_.z[i], vx = 0, vz = 0, ax, az;
       if (tank.motion)
         {
-          tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, xr, zr);
+          tank.placement.rest_of(ps_.x[i], ps_.z[i], xr, zr);
           tank.state.kinematics(ps_.x[i], ps_.z[i], tank.x0 + tank.state.dx, tank.z0 + tank.state.dz, vx,
                                 vz, ax, az);
         }
@@ -622,7 +622,7 @@ void Simulation::keep_fluid_out_of_walls()
         {
           const Body &b = bodies_[bi];
           double x = ps_.x[i], z = ps_.z[i];
-          if (b.motion) b.state.rest_of(ps_.x[i], ps_.z[i], b.x0, b.z0, x, z);
+          if (b.motion) b.placement.rest_of(ps_.x[i], ps_.z[i], x, z);
           // Outward (into the fluid) normal in the rest frame and the penetration depth.
           double nx = 0, nz = 0, depth = 0;
           if (bi == 0)
@@ -673,7 +673,7 @@ Simulation::Place Simulation::locate(std::size_t i) const
   // The same region as domain_box (geometry.cc) for a tank at rest.
   const Body &tank = bodies_[0];
   double x = ps_.x[i], z = ps_.z[i];
-  if (tank.motion) tank.state.rest_of(ps_.x[i], ps_.z[i], tank.x0, tank.z0, x, z);
+  if (tank.motion) tank.placement.rest_of(ps_.x[i], ps_.z[i], x, z);
   const double L = config_.tank_length, H = config_.tank_height, t = config_.layers() * config_.dp;
   if (open_top_ && z > H && (x < -t || x > L + t)) return Place::spilled;
   const double m = t + config_.dp;
@@ -887,7 +887,7 @@ double Simulation::run_up(double x, ProbeFrame frame) const
     {
       if (ps_.kind[i] != ParticleKind::fluid) continue;
       double xr = ps_.x[i], zr = ps_.z[i];
-      if (b.motion) b.state.rest_of(ps_.x[i], ps_.z[i], b.x0, b.z0, xr, zr);
+      if (b.motion) b.placement.rest_of(ps_.x[i], ps_.z[i], xr, zr);
       if (std::abs(xr - x) < 2 * config_.dp) zmax = std::max(zmax, zr);
     }
   return zmax;

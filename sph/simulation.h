@@ -126,6 +126,7 @@ private:
     double x0, z0; // pivot at rest
     std::shared_ptr<const RigidMotion> motion;
     RigidState state;
+    RigidPlacement placement; // of state, with its cos and sin evaluated once (move_walls)
   };
   std::vector<Body> bodies_;
   std::vector<std::uint32_t> ghost_source_; // ghost particle index -> index of its fluid source
