@@ -157,7 +157,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["wall_seconds_per_simulated_second"] = sim->time() > 0 ? wall / sim->time() : 0.0;
   run["steps"] = st.steps;
   run["force_evaluations"] = st.force_evaluations;
-  run["particle_steps_per_second"] = wall > 0 ? double(ps.n_fluid) * st.steps / wall : 0.0;
+  run["particle_steps_per_second"] = wall > 0 ? double(st.particle_steps) / wall : 0.0;
   run["particle_force_evaluations_per_second"] = wall > 0 ? st.particle_force_evaluations / wall : 0.0;
   run["neighbour_rebuilds"] = st.neighbour_rebuilds;
   run["splash_density_floorings"] = st.splash_floorings;
@@ -191,6 +191,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   tail << (status == "ok" ? "done" : status) << ": t = " << sim->time() << " s, " << st.steps << " steps, "
        << wall << " s wall (" << (sim->time() > 0 ? wall / sim->time() : 0) << " s per simulated s), "
        << static_cast<double>(run["particle_steps_per_second"]) / 1e6 << " M particle-steps/s";
+  if (st.spilled_particles > 0)
+    tail << "; " << st.spilled_particles << " fluid particle(s), " << st.spilled_mass
+         << " kg/m, spilled over the rim of the open tank and taken out (run.json: spilled_particles)";
   out.log(tail.str());
   if (!message.empty()) out.log(message);
   return code;

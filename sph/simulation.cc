@@ -172,6 +172,7 @@ void Simulation::step()
 {
   const auto t0 = Clock::now();
   const double dt = stable_time_step();
+  stats_.particle_steps += ps_.n_fluid; // before any spill is taken out
   ensure_neighbours(dt);
   if (config_.integrator == TimeIntegrator::rk4)
     step_rk4(dt);

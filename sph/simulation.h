@@ -24,6 +24,7 @@ public:
 struct RunStatistics
 {
   std::size_t steps = 0;
+  std::size_t particle_steps = 0;             // sum over steps of the fluid particle count
   std::size_t force_evaluations = 0;          // right-hand-side evaluations
   std::size_t particle_force_evaluations = 0; // sum over evaluations of the fluid particle count
   std::size_t pair_interactions = 0;          // particle-neighbour interactions inside the support,

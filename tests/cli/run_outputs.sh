@@ -2,7 +2,8 @@
 # usage: run_outputs.sh HYFLUME CASE_DIR
 # Runs the tiny dam break and checks the output contract (issue 2, §2): run.json fields, probes.csv
 # columns, HDF5 snapshots with an XDMF index; then the failing drop: exit code 3, status "failed",
-# a message naming time/step/where, and the output written until then still readable.
+# a message naming time/step/where, and the output written until then still readable; then a drop
+# thrown over the rim: the run goes on, the spill is counted in run.json and named in the log.
 set -u
 hyflume="$1"; cases="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -62,5 +63,16 @@ rows = list(csv.reader(open(os.path.join(d, "probes.csv"))))
 assert len(rows) > 5 and all(len(x) == len(rows[0]) for x in rows), "probes.csv not readable"
 assert os.path.exists(os.path.join(d, "particles.xdmf"))
 print("failure ok:", m[:100])
+PY
+"$hyflume" run "$cases/spilled_drop.prm" --out "$work/spill" > "$work/spill.log" 2>&1 || fail "spilled drop exited $?"
+"$py" - "$work/spill" <<'PY' || exit 1
+import json, sys, os
+d = sys.argv[1]
+r = json.load(open(os.path.join(d, "run.json")))
+assert r["status"] == "ok", r["status"]
+assert r["spilled_particles"] == r["particles"]["fluid"] == 50, (r["spilled_particles"], r["particles"])
+assert abs(r["spilled_mass"] - 20.0) < 1e-9, r["spilled_mass"]  # 50 particles of 1000 kg/m^3 x (0.02 m)^2
+assert "spilled over the rim" in open(os.path.join(d, "log.txt")).read()
+print("spill ok")
 PY
 echo "PASS"
