@@ -79,7 +79,7 @@ struct SphConfig
   double xsph_epsilon = 0.0;
   bool shifting = true;    // delta+-SPH particle shifting (Sun et al. 2017)
   double shifting_max = 0.1; // cap of the shift per step, as a fraction of dp
-  bool splash_without_tension = true; // lone droplets (lambda < 0.1) carry no tension: p >= 0
+  bool splash_without_tension = true; // collapsing splash (lambda < 0.001) keeps rho >= rho0
   WallVelocityCondition wall_condition = WallVelocityCondition::no_slip;
   WallModel wall_model = WallModel::dummy;
 

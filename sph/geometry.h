@@ -17,7 +17,7 @@ ParticleSet build_particles(const SphConfig &config, const TaitEquationOfState &
 /// The box of the neighbour grid: the tank with its wall layers and a margin of dp, for an open
 /// tank with head room above the walls; for a moving tank the union over its motion. Particles
 /// outside it sit in the edge cells (splash above an open tank, until it falls back); whether a
-/// particle has escaped is judged in the tank's frame (Simulation::in_domain).
+/// particle has escaped is judged in the tank's frame (Simulation::locate).
 Box domain_box(const SphConfig &config);
 
 } // namespace hyflume::sph

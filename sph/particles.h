@@ -14,18 +14,18 @@ enum class ParticleKind : std::uint8_t { fluid = 0, wall = 1 };
 /// ghost has one x and one z bit (point reflection through the corner, seed §4.2.3).
 enum GhostMirror : std::uint8_t { mirror_left = 1, mirror_right = 2, mirror_bottom = 4, mirror_top = 8 };
 
-/// One 64-byte line of 8 doubles per particle, 64-byte aligned: the fields a fluid sweep reads
-/// from each neighbour, written before the sweep (for_each_fluid_pair, sph/interactions.h) so that
-/// a neighbour costs one cache-line load instead of one gather per field.
 /// A fluid particle whose renormalisation-matrix eigenvalue lambda (ParticleSet::lambda) is below
-/// this has too few neighbours to invert the matrix: a splash droplet. The density gradient skips
-/// its correction and the splash density floor keeps it out of tension.
+/// this has too few neighbours to invert the matrix (a splash droplet): the density gradient skips
+/// its correction (DensityGradientTerm).
 inline constexpr double lone_particle_lambda = 0.1;
 /// Below this lambda the renormalisation matrix is (nearly) singular: a lone particle, a pair, a
 /// single file or a clump collapsing to a point. Such splash carries no tension
 /// (Simulation::floor_splash_density).
 inline constexpr double splash_floor_lambda = 0.001;
 
+/// One 64-byte line of 8 doubles per particle, 64-byte aligned: the fields a fluid sweep reads
+/// from each neighbour, written before the sweep (for_each_fluid_pair, sph/interactions.h) so that
+/// a neighbour costs one cache-line load instead of one gather per field.
 class NeighbourRecords
 {
 public:
