@@ -462,7 +462,10 @@ void Simulation::regenerate_ghosts()
       if (ps_.kind[i] != ParticleKind::fluid) continue;
       double px = ps_.x[i], pz = ps_.z[i];
       if (tank.motion) tank.placement.rest_of(ps_.x[i], ps_.z[i], px, pz);
-      std::uint8_t mx = px < reach ? mirror_left : (L - px < reach ? mirror_right : 0);
+      // The side walls of an open tank end at its rim: above it there is nothing to mirror
+      // (splash flying over the rim must not bounce off an image wall).
+      const bool beside_walls = top || pz < H;
+      std::uint8_t mx = !beside_walls ? 0 : (px < reach ? mirror_left : (L - px < reach ? mirror_right : 0));
       std::uint8_t mz = pz < reach ? mirror_bottom : (top && H - pz < reach ? mirror_top : 0);
       for (std::uint8_t m : {mx, mz, static_cast<std::uint8_t>(mx && mz ? mx | mz : 0)})
         if (m)

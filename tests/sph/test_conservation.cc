@@ -126,23 +126,29 @@ TEST(Failure, DensityBlowUpStopsTheRunWithWhereAndWhen)
 TEST(Splash, DropThrownOverTheRimSpillsAndIsCounted)
 {
   // A drop thrown over the right wall of an open tank falls outside it: it is taken out of the
-  // run and counted, and the mass in the tank plus the spilled mass stays the initial mass.
-  SphConfig c = small_dam_break(TimeIntegrator::symplectic);
-  c.fluid_blocks = {{0.0, 0.0, 0.4, 0.2}, {0.9, 0.7, 1.1, 0.8}}; // a small dam break, and the drop
-  c.sound_speed = 80;
-  c.hydrostatic_initial_pressure = false;
-  c.initial_velocity = [](double x, double, double &u, double &w) {
-    u = x > 0.8 ? 8.0 : 0.0;
-    w = x > 0.8 ? 8.0 : 0.0; // its lowest front corner clears the rim by 0.17 m, twice the support
-  };
-  Simulation sim(c);
-  const double m0 = sim.integrals().mass;
-  const std::size_t n0 = sim.particles().n_fluid;
-  while (sim.time() < 0.5) ASSERT_NO_THROW(sim.step());
-  const auto &st = sim.statistics();
-  EXPECT_EQ(st.spilled_particles, 50u); // the whole 10 x 5 drop, none of the other water
-  EXPECT_EQ(sim.particles().n_fluid + st.spilled_particles, n0);
-  EXPECT_NEAR(sim.integrals().mass + st.spilled_mass, m0, 1e-12 * m0);
+  // run and counted, and the mass in the tank plus the spilled mass stays the initial mass. With
+  // both wall models (a ghost wall must end at the rim like the dummy layers).
+  for (const WallModel model : {WallModel::dummy, WallModel::ghost})
+    {
+      SCOPED_TRACE(model == WallModel::dummy ? "dummy walls" : "ghost walls");
+      SphConfig c = small_dam_break(TimeIntegrator::symplectic);
+      c.wall_model = model;
+      c.fluid_blocks = {{0.0, 0.0, 0.4, 0.2}, {0.9, 0.7, 1.1, 0.8}}; // a small dam break, and the drop
+      c.sound_speed = 80;
+      c.hydrostatic_initial_pressure = false;
+      c.initial_velocity = [](double x, double, double &u, double &w) {
+        u = x > 0.8 ? 8.0 : 0.0;
+        w = x > 0.8 ? 8.0 : 0.0; // its lowest front corner clears the rim by 0.17 m, twice the support
+      };
+      Simulation sim(c);
+      const double m0 = sim.integrals().mass;
+      const std::size_t n0 = sim.particles().n_fluid;
+      while (sim.time() < 0.5) ASSERT_NO_THROW(sim.step());
+      const auto &st = sim.statistics();
+      EXPECT_EQ(st.spilled_particles, 50u); // the whole 10 x 5 drop, none of the other water
+      EXPECT_EQ(sim.particles().n_fluid + st.spilled_particles, n0);
+      EXPECT_NEAR(sim.integrals().mass + st.spilled_mass, m0, 1e-12 * m0);
+    }
 }
 
 TEST(Splash, DropThrownAboveAnOpenTankFliesBallisticallyAndIsKept)
