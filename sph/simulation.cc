@@ -48,7 +48,8 @@ std::string to_string(KernelType type)
 }
 
 Simulation::Simulation(const SphConfig &config)
-  : config_(config), scheme_(config), box_(domain_box(config)), open_top_(!config.tank_closed_top)
+  : config_(config), scheme_(config), box_(domain_box(config)), open_top_(!config.tank_closed_top),
+    wall_thickness_(config.layers() * config.dp)
 {
   if (!(config.dp > 0) || !(config.sound_speed > 0))
     throw std::invalid_argument("particle spacing and sound speed must be positive");
@@ -211,7 +212,7 @@ void Simulation::step_symplectic(double dt)
   std::size_t raised = 0;
   auto update_density = [&](std::size_t i) {
     const double r = ps.rho[i] + hdt * ps.drho[i];
-    const bool lift = floor && r < rho0 && ps.lambda[i] < splash_floor_lambda;
+    const bool lift = floor && splash_floor_lifts(i, r);
     ps.rho[i] = lift ? rho0 : r;
     return lift ? 1u : 0u;
   };
@@ -309,15 +310,13 @@ void Simulation::floor_splash_density()
   // untouched. lambda comes from the last density-gradient sweep (delta > 0 or shifting).
   // (The symplectic scheme applies it inside its density updates; RK4 calls this after each stage.)
   if (!splash_floor_active()) return;
-  const double lone = splash_floor_lambda;
   const std::size_t n = ps_.size();
-  const double rho0 = config_.rho0;
   std::size_t raised = 0;
 #pragma omp parallel for schedule(static) reduction(+ : raised)
   for (std::size_t i = 0; i < n; ++i)
-    if (ps_.kind[i] == ParticleKind::fluid && ps_.lambda[i] < lone && ps_.rho[i] < rho0)
+    if (ps_.kind[i] == ParticleKind::fluid && splash_floor_lifts(i, ps_.rho[i]))
       {
-        ps_.rho[i] = rho0;
+        ps_.rho[i] = config_.rho0;
         ++raised;
       }
   stats_.splash_floorings += raised;
@@ -335,23 +334,17 @@ void Simulation::remove_spilled_fluid()
   // Found by check_health (Place::spilled), so it costs no pass of its own.
   spill_pending_ = false;
   const std::size_t n = ps_.size();
-  auto spilled = [&](std::size_t i) {
-    return ps_.kind[i] == ParticleKind::fluid && locate(i) == Place::spilled;
-  };
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (spilled(i)) ++count;
-  if (count == 0) return;
   std::vector<std::uint32_t> keep;
-  keep.reserve(n - count);
+  keep.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
-    if (spilled(i))
+    if (ps_.kind[i] == ParticleKind::fluid && locate(i) == Place::spilled)
       {
         ++stats_.spilled_particles;
         stats_.spilled_mass += ps_.mass[i];
       }
     else
       keep.push_back(static_cast<std::uint32_t>(i));
+  if (keep.size() == n) return;
   ps_.reorder(keep);
   ps_.resize(keep.size());
   ps_.count_kinds();
@@ -678,7 +671,7 @@ Simulation::Place Simulation::locate(std::size_t i) const
   const Body &tank = bodies_[0];
   double x = ps_.x[i], z = ps_.z[i];
   if (tank.motion) tank.placement.rest_of(ps_.x[i], ps_.z[i], x, z);
-  const double L = config_.tank_length, H = config_.tank_height, t = config_.layers() * config_.dp;
+  const double L = config_.tank_length, H = config_.tank_height, t = wall_thickness_;
   if (open_top_ && z > H && (x < -t || x > L + t)) return Place::spilled;
   const double m = t + config_.dp;
   const bool inside = x >= -m && x <= L + m && z >= -m && (open_top_ || z <= H + m);
@@ -751,7 +744,7 @@ void Simulation::check_health()
   if (reason == 3) os << " (c0 = " << c0 << " m/s)";
   if (reason == 4)
     {
-      const double m = config_.layers() * config_.dp + config_.dp;
+      const double m = wall_thickness_ + config_.dp;
       os << " (domain" << (bodies_[0].motion ? " in the tank frame" : "") << ": x in [" << -m << ", "
          << config_.tank_length + m << "], z in [" << -m << ", ";
       if (open_top_)

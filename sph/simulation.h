@@ -106,6 +106,11 @@ private:
   {
     return config_.splash_without_tension && (config_.delta > 0 || config_.shifting);
   }
+  /// Whether the splash density floor lifts fluid particle i with density rho to rho0.
+  bool splash_floor_lifts(std::size_t i, double rho) const
+  {
+    return rho < config_.rho0 && ps_.lambda[i] < splash_floor_lambda;
+  }
   void keep_fluid_out_of_walls();
   void apply_damping(double dt);
   bool walls_move() const;
@@ -139,6 +144,7 @@ private:
   ParticleSet ps_;
   Box box_;
   bool open_top_ = false;
+  double wall_thickness_ = 0; // the dummy layers: config_.layers() dp
   bool spill_pending_ = false; // check_health found spilled fluid: remove_spilled_fluid takes it out
   // Cells of R (1 + skin)/2: the 5x5 block around a particle holds 2.0 (1 + skin)^2 candidates per
   // neighbour inside the support R, against 2.9 (1 + skin)^2 for a 3x3 block of R (1 + skin) cells.

@@ -74,25 +74,33 @@ TEST(Conservation, LinearMomentumOfFreeFluid)
   EXPECT_NEAR(pz, pz0, 1e-10 * scale);
 }
 
+namespace {
+/// Runs `run` and expects a NumericalFailure whose message says `what` and names the time, the
+/// step and the place.
+template <class Run>
+void expect_named_failure(Run &&run, const std::string &what)
+{
+  try
+    {
+      run();
+      FAIL() << "no failure reported";
+    }
+  catch (const NumericalFailure &e)
+    {
+      const std::string msg = e.what();
+      for (const std::string &word : {what, std::string("t = "), std::string("step"), std::string("(x, z)")})
+        EXPECT_NE(msg.find(word), std::string::npos) << word << " missing in: " << msg;
+    }
+}
+} // namespace
+
 TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)
 {
   // Fluid beside the tank below its rim can only have leaked through a wall: NumericalFailure
   // names it, with the time, the step and the place.
   SphConfig c = small_dam_break(TimeIntegrator::symplectic);
   c.fluid_blocks.push_back({1.76, 0.3, 1.84, 0.38}); // beyond the right wall layers (x > 1.7 m)
-  try
-    {
-      Simulation sim(c);
-      FAIL() << "no failure reported";
-    }
-  catch (const NumericalFailure &e)
-    {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("escaped the domain"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
-      EXPECT_NE(msg.find("step"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("(x, z)"), std::string::npos) << msg;
-    }
+  expect_named_failure([&] { Simulation sim(c); }, "escaped the domain");
 }
 
 TEST(Failure, DensityBlowUpStopsTheRunWithWhereAndWhen)
@@ -108,19 +116,12 @@ TEST(Failure, DensityBlowUpStopsTheRunWithWhereAndWhen)
     u = 0;
     w = -12.0;
   };
-  Simulation sim(c);
-  try
-    {
+  expect_named_failure(
+    [&] {
+      Simulation sim(c);
       while (sim.time() < 0.1) sim.step();
-      FAIL() << "no failure reported";
-    }
-  catch (const NumericalFailure &e)
-    {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("density blow-up"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
-      EXPECT_NE(msg.find("(x, z)"), std::string::npos) << msg;
-    }
+    },
+    "density blow-up");
 }
 
 TEST(Splash, DropThrownOverTheRimSpillsAndIsCounted)
