@@ -71,6 +71,10 @@ void declare_sph_parameters(ParameterHandler &prm)
           "and particles off the walls; projected on the tangent at the free surface.");
   declare(prm, "Maximum shift", "0.1", Patterns::Double(0, 1), "-",
           "Largest shift of a particle in one step, as a fraction of the particle spacing.");
+  declare(prm, "Shifting strength", "0.25", Patterns::Double(0, 1), "-",
+          "Shift per step as a fraction of Sun et al.'s (2017) CFL Ma (2h)^2 grad C. The continuity "
+          "density does not follow the shifts: in long violent runs the fluid loses volume, the more "
+          "the stronger the shifting (docs/theory.md, Particle shifting).");
   declare(prm, "Splash without tension", "true", Patterns::Bool(), "-",
           "Splash whose renormalisation matrix is nearly singular (lambda < 0.001: a lone particle, "
           "a pair, a single file, a clump collapsing to a point) keeps rho >= rho0, so that it "
@@ -252,6 +256,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.xsph_epsilon = prm.get_double("XSPH epsilon");
   c.shifting = prm.get_bool("Particle shifting");
   c.shifting_max = prm.get_double("Maximum shift");
+  c.shifting_strength = prm.get_double("Shifting strength");
   c.splash_without_tension = prm.get_bool("Splash without tension");
   c.wall_condition = prm.get("Wall velocity") == "no_slip" ? sph::WallVelocityCondition::no_slip
                                                              : sph::WallVelocityCondition::free_slip;

@@ -79,6 +79,7 @@ struct SphConfig
   double xsph_epsilon = 0.0;
   bool shifting = true;    // delta+-SPH particle shifting (Sun et al. 2017)
   double shifting_max = 0.1; // cap of the shift per step, as a fraction of dp
+  double shifting_strength = 0.25; // fraction of Sun et al.'s shift CFL Ma (2h)^2 grad C
   bool splash_without_tension = true; // collapsing splash (lambda < 0.001) keeps rho >= rho0
   WallVelocityCondition wall_condition = WallVelocityCondition::no_slip;
   WallModel wall_model = WallModel::dummy;

@@ -134,8 +134,8 @@ void extrapolate_walls(ParticleSet &ps, const NeighbourList &nl, const Neighbour
             ps.rho[i] = eos.rho0;
             ps.vol[i] = ps.mass[i] / eos.rho0;
             ps.prho2[i] = ps.prho2_push[i] = 0.0;
-            ps.u[i] = ps.uv[i] = wu;
-            ps.w[i] = ps.wv[i] = ww;
+            ps.u[i] = ps.uv[i] = ps.u_div[i] = wu;
+            ps.w[i] = ps.wv[i] = ps.w_div[i] = ww;
             continue;
           }
         // (g - a_wall) . sum rho_f r_wf W_wf, with g = (0, -gravity).
@@ -163,7 +163,19 @@ void extrapolate_walls(ParticleSet &ps, const NeighbourList &nl, const Neighbour
         const double nn = std::sqrt(nx * nx + nz * nz);
         nx /= nn;
         nz /= nn;
-        // Free slip: keep the tangential part, reflect the normal part about the wall's.
+        // The divergence (continuity) sees the wall particle's own velocity, that of the wall
+        // (Adami et al. 2012): the dummies move with the wall, so the continuity density follows
+        // the particle geometry, sum_j m_j W_ij, as it does between fluid particles. The mirrored
+        // velocity there, with its normal part reversed, doubled the compression of fluid
+        // approaching a wall without the dummies moving; in violent sloshing the first fluid row
+        // then sank onto the wall surface (13 000 wall crossings in 10 s; docs/theory.md, "Walls").
+        ps.u_div[i] = wu;
+        ps.w_div[i] = ww;
+        // Free slip: keep the tangential part, reflect the normal part about the wall's. The
+        // artificial viscosity sees this mirror, so that it damps the approach to a wall and puts
+        // no friction on the flow along it (with the wall's own velocity it acted as a no-slip
+        // viscosity alpha h c0 / 8, 700 times water's in the Zhou dam break at H/dp = 50, and damped
+        // linear sloshing by 3-7 %).
         const double un = (uI - wu) * nx + (wI - ww) * nz;
         const double uf = uI - 2.0 * un * nx, wf = wI - 2.0 * un * nz;
         ps.u[i] = uf;
@@ -194,8 +206,8 @@ void DeltaSphScheme::wall_boundary(ParticleSet &ps, const NeighbourList &nl,
   for (std::size_t i = 0; i < n; ++i)
     if (ps.kind[i] == ParticleKind::fluid)
       {
-        ps.uv[i] = ps.u[i];
-        ps.wv[i] = ps.w[i];
+        ps.uv[i] = ps.u_div[i] = ps.u[i];
+        ps.wv[i] = ps.w_div[i] = ps.w[i];
       }
   with_kernel(config_.kernel, h_, [&](const auto &K) {
     extrapolate_walls(ps, nl, mirror, K, eos_, config_.gravity,
@@ -237,15 +249,6 @@ std::size_t with_momentum(ParticleSet &ps, const SphConfig &c, double h, F &&f)
 }
 } // namespace
 
-std::size_t DeltaSphScheme::density_gradient(ParticleSet &ps, const CellGrid &grid) const
-{
-  return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    if (config_.shifting)
-      return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps), shifting_term(ps, K, config_.dp));
-    return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps));
-  });
-}
-
 std::size_t DeltaSphScheme::density_gradient_and_momentum(ParticleSet &ps, const CellGrid &grid) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
@@ -256,15 +259,6 @@ std::size_t DeltaSphScheme::density_gradient_and_momentum(ParticleSet &ps, const
       if (config_.delta > 0)
         return for_each_fluid_pair(ps, ps.sweep, grid, K, gradient_term(ps), momentum);
       return for_each_fluid_pair(ps, ps.sweep, grid, K, momentum);
-    });
-  });
-}
-
-std::size_t DeltaSphScheme::momentum_and_continuity(ParticleSet &ps, const CellGrid &grid) const
-{
-  return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    return with_momentum(ps, config_, h_, [&](const auto &momentum) {
-      return for_each_fluid_pair(ps, ps.sweep, grid, K, momentum, continuity_term(ps, config_, h_));
     });
   });
 }

@@ -25,18 +25,15 @@ public:
   /// Dummy-particle walls: pressure extrapolated from the fluid with the wall acceleration
   /// (Adami, Hu & Adams 2012, eq. 27) and density from the inverse equation of state; velocity
   /// interpolated at the point mirrored across the wall surface (Marrone et al. 2013) and mirrored
-  /// to give no slip or free slip in the viscous term, and free slip (zero normal relative
-  /// velocity) in the divergence and artificial viscosity.
+  /// to give no slip or free slip in the viscous term and free slip in the artificial viscosity;
+  /// the divergence uses the wall's own velocity (Adami et al. 2012), so that the continuity
+  /// density follows the particle geometry at walls too.
   /// `nl` lists the fluid around each wall particle, `mirror` the fluid around its mirror point.
   void wall_boundary(ParticleSet &ps, const NeighbourList &nl, const NeighbourList &mirror) const;
 
   // The sweeps return the number of particle-neighbour interactions they evaluated.
-  /// Renormalised density gradient only.
-  std::size_t density_gradient(ParticleSet &ps, const CellGrid &grid) const;
   /// Renormalised density gradient and momentum equation in one sweep.
   std::size_t density_gradient_and_momentum(ParticleSet &ps, const CellGrid &grid) const;
-  /// Momentum and continuity in one sweep (needs density_gradient() first).
-  std::size_t momentum_and_continuity(ParticleSet &ps, const CellGrid &grid) const;
   /// Continuity only (needs the density gradient of a previous sweep).
   std::size_t continuity(ParticleSet &ps, const CellGrid &grid) const;
 

@@ -81,6 +81,8 @@ enum NeighbourField : unsigned {
   nf_wv = 8,
   nf_gx = 16,       ///< renormalised density gradient
   nf_gz = 32,
+  nf_velocity_div = 64, ///< u, w of the pair taken from u_div, w_div: the velocity the divergence
+                        ///< sees (a dummy wall particle: the wall's own). One sweep sees one velocity.
 };
 /// Fields with a place of their own in a neighbour record's two free slots, in the order they
 /// claim them.
@@ -276,6 +278,11 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
   constexpr bool need_W = (Terms::needs_kernel_value || ...);
   constexpr unsigned need = (Terms::neighbour_fields | ... | 0u);
   constexpr bool use_records = HYFLUME_NEIGHBOUR_RECORDS;
+  // The neighbours' u, w: their velocity, or the velocity the divergence sees (nf_velocity_div).
+  constexpr bool div_velocity = (need & nf_velocity_div) != 0;
+  static_assert(!(div_velocity && (need & nf_velocity)), "a sweep sees one velocity of its neighbours");
+  const double *u_source = div_velocity ? ps.u_div.data() : ps.u.data();
+  const double *w_source = div_velocity ? ps.w_div.data() : ps.w.data();
   // Optional fields in record slots 6 and 7 (index into optional_fields, -1: none), the rest gathered.
   constexpr auto slots = [] {
     std::array<int, 2> sl{-1, -1};
@@ -295,7 +302,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
       scratch.records.resize(n);
       double *rec = scratch.records.data();
       const double *x = ps.x.data(), *z = ps.z.data(), *vol = ps.vol.data(), *rho = ps.rho.data();
-      const double *u = ps.u.data(), *w = ps.w.data();
+      const double *u = u_source, *w = w_source;
       const ParticleKind *kind = ps.kind.data();
       const auto optional_source = optional_sources();
 #pragma omp parallel for schedule(static)
@@ -421,10 +428,10 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
             p.vol = detail::load(bvol + k);
             p.rho = detail::load(brho + k);
             p.fluid = detail::gather(ps.fluid.data(), bj + k);
-            if constexpr ((need & nf_velocity) != 0)
+            if constexpr ((need & (nf_velocity | nf_velocity_div)) != 0)
               {
-                p.u = detail::gather(ps.u.data(), bj + k);
-                p.w = detail::gather(ps.w.data(), bj + k);
+                p.u = detail::gather(u_source, bj + k);
+                p.w = detail::gather(w_source, bj + k);
               }
             for (int f = 0; f < n_optional_fields; ++f)
               if (need & optional_fields[f]) p.opt[f] = detail::gather(optional_source[f], bj + k);
@@ -598,11 +605,13 @@ struct MomentumTerm
 ///   psi_ij = 2 (rho_j - rho_i) r_ji/|r_ji|^2 - (<grad rho>^L_i + <grad rho>^L_j).
 /// With grad_i W = F r_ij the first part of psi.gradW is -2 F (rho_j - rho_i): no division by r^2.
 /// A wall neighbour has no gradient of its own; it takes that of i, which keeps the term zero for a
-/// linear (hydrostatic) density field.
+/// linear (hydrostatic) density field. The neighbour's velocity is its divergence velocity u_div:
+/// a dummy wall particle shows the wall's own velocity, with which it moves, so that the sum is the
+/// time derivative of sum_j m_j W_ij at walls too (docs/theory.md, "Walls").
 struct ContinuityTerm
 {
   static constexpr bool needs_kernel_value = false;
-  static constexpr unsigned neighbour_fields = nf_velocity | nf_gx | nf_gz;
+  static constexpr unsigned neighbour_fields = nf_velocity_div | nf_gx | nf_gz;
   static constexpr std::size_t n_sums = 1;
   const double *rho, *u, *w, *gx, *gz;
   double *drho;

@@ -39,7 +39,7 @@ void ThreadBalance::update()
 
 void ParticleSet::resize(std::size_t n)
 {
-  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest, &x0, &z0, &p, &vol, &prho2, &prho2_push, &uv, &wv, &ax, &az, &drho,
+  for (auto *v : {&x, &z, &u, &w, &rho, &mass, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest, &x0, &z0, &p, &vol, &prho2, &prho2_push, &uv, &wv, &u_div, &w_div, &ax, &az, &drho,
                   &gx, &gz, &xsph_u, &xsph_w, &lambda, &shift_x, &shift_z, &wall_u, &wall_w, &wall_ax, &wall_az})
     v->resize(n, 0.0);
   kind.resize(n, ParticleKind::fluid);
@@ -61,8 +61,8 @@ std::size_t ParticleSet::add(ParticleKind k, double px, double pz, double pu, do
   z[i] = pz;
   u[i] = pu;
   w[i] = pw;
-  uv[i] = pu;
-  wv[i] = pw;
+  uv[i] = u_div[i] = pu;
+  wv[i] = w_div[i] = pw;
   rho[i] = prho;
   mass[i] = m;
   id[i] = static_cast<std::uint32_t>(i);

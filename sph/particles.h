@@ -98,6 +98,8 @@ struct ParticleSet
   std::vector<double> vol;        // volume m/rho [m^2]
   std::vector<double> prho2, prho2_push; // p/rho^2 and max(p, 0)/rho^2, for the pressure force
   std::vector<double> uv, wv;     // velocity used in the laminar viscous term (wall: no/free slip)
+  std::vector<double> u_div, w_div; // velocity seen by the divergence (continuity): fluid u; dummy
+                                    // wall: the wall's own; ghost: its mirrored velocity
   std::vector<double> ax, az;     // acceleration [m/s^2]
   std::vector<double> drho;       // density rate [kg/m^3/s]
   std::vector<double> gx, gz;     // renormalised density gradient <grad rho>^L

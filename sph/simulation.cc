@@ -162,9 +162,10 @@ void Simulation::evaluate_full_rates()
   scheme_.equation_of_state(ps_);
   apply_wall_boundary();
   ScopedTimer t(stats_.seconds_forces);
-  if (config_.delta > 0 || config_.shifting)
-    stats_.pair_interactions += scheme_.density_gradient(ps_, grid_);
-  stats_.pair_interactions += scheme_.momentum_and_continuity(ps_, grid_);
+  // Two sweeps, as in the symplectic step: the continuity needs the neighbours' density gradients
+  // and sees their divergence velocity, the momentum their velocity (one velocity per sweep).
+  stats_.pair_interactions += scheme_.density_gradient_and_momentum(ps_, grid_);
+  stats_.pair_interactions += scheme_.continuity(ps_, grid_);
   ++stats_.force_evaluations;
   stats_.particle_force_evaluations += ps_.n_fluid;
 }
@@ -353,11 +354,16 @@ void Simulation::remove_spilled_fluid()
 
 void Simulation::apply_shifting()
 {
-  // delta+-SPH (Sun et al. 2017): dr = -CFL Ma (2h)^2 grad C, with Ma the Mach number of the
-  // fastest particle; capped per step so a badly resolved splash cannot be thrown.
+  // delta+-SPH (Sun et al. 2017): dr = -s CFL Ma (2h)^2 grad C, with Ma the Mach number of the
+  // fastest particle and s the shifting strength; capped per step so a badly resolved splash
+  // cannot be thrown. The continuity density does not see the shifts, so in long violent flow it
+  // drifts from the particle geometry, the more the stronger the shifting: in resonant sloshing
+  // (10 s) the fluid ended 21 / 16 / 5 / 2 % denser than its density said at s = 1 / 1/4 / 1/10 /
+  // 1/20 (1 to 3 % without shifting). The default s = 1/4 keeps the Zhou impact criterion at
+  // H/dp = 50 and 100, s = 1/10 not at 50 (docs/theory.md, "Particle shifting").
   const double h = scheme_.smoothing_length();
   const double mach = std::max(max_speed_, 1e-3 * config_.sound_speed) / config_.sound_speed;
-  const double coeff = config_.effective_cfl() * mach * 4.0 * h * h;
+  const double coeff = config_.shifting_strength * config_.effective_cfl() * mach * 4.0 * h * h;
   const double cap = config_.shifting_max * config_.dp, cap2 = cap * cap;
   const std::size_t n = ps_.size();
   double smax2 = 0;
@@ -525,8 +531,8 @@ void Simulation::update_ghosts()
       ps_.z[gi] = zg;
       ps_.xs[gi] = xg;
       ps_.zs[gi] = zg;
-      ps_.u[gi] = c * ut - s * wt + vxg;
-      ps_.w[gi] = s * ut + c * wt + vzg;
+      ps_.u[gi] = ps_.u_div[gi] = c * ut - s * wt + vxg;
+      ps_.w[gi] = ps_.w_div[gi] = s * ut + c * wt + vzg; // ghosts move with their mirrored velocity
       if (no_slip)
         {
           ps_.uv[gi] = c * ut_v - s * wt_v + vxg;

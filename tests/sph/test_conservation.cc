@@ -1,8 +1,10 @@
 // Conservation and failure handling of the standalone solver on a coarse dam break.
+#include "sph/kernels.h"
 #include "sph/simulation.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -93,6 +95,78 @@ void expect_named_failure(Run &&run, const std::string &what)
     }
 }
 } // namespace
+
+TEST(Conservation, ContinuityDensityFollowsTheParticleGeometryAtAWall)
+{
+  // Water moving down onto the bottom (no gravity, no diffusion, no shifting): the continuity
+  // density must change as the particle geometry does, Delta rho_i = Delta sum_j m_j W_ij over
+  // fluid and dummy particles (the exact kernel density, an independent measure). The
+  // continuity equation is the time derivative of that sum when every neighbour moves with the
+  // velocity it is given; a dummy particle given the mirrored fluid velocity instead of the
+  // wall's doubled the compression next to the wall (the cause of the near-wall compaction and
+  // volume loss in violent sloshing; docs/theory.md, "Walls").
+  SphConfig c;
+  c.dp = 0.02;
+  c.gravity = 0;
+  c.tank_length = 1.0;
+  c.tank_height = 1.0;
+  c.fluid_blocks = {{0, 0, 1.0, 0.4}};
+  c.initial_velocity = [](double, double, double &u, double &w) {
+    u = 0;
+    w = -0.2;
+  };
+  c.hydrostatic_initial_pressure = false;
+  c.shifting = false;
+  c.delta = 0;
+  c.alpha = 0;
+  c.kinematic_viscosity = 0;
+  c.sound_speed = 10.0;
+  Simulation sim(c);
+  const WendlandC2 K(c.smoothing_length());
+  auto kernel_density = [&](std::size_t i) {
+    const auto &ps = sim.particles();
+    double s = 0;
+    for (std::size_t j = 0; j < ps.size(); ++j)
+      s += ps.mass[j] * K.W(std::hypot(ps.x[i] - ps.x[j], ps.z[i] - ps.z[j]));
+    return s;
+  };
+  // Fluid particles within the kernel support of the bottom, away from the side walls, by id.
+  std::vector<std::uint32_t> ids;
+  std::vector<double> rho0, kernel0;
+  {
+    const auto &ps = sim.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::fluid && ps.z[i] < 2 * c.smoothing_length() && ps.x[i] > 0.2 &&
+          ps.x[i] < 0.8)
+        {
+          ids.push_back(ps.id[i]);
+          rho0.push_back(ps.rho[i]);
+          kernel0.push_back(kernel_density(i));
+        }
+  }
+  ASSERT_GT(ids.size(), 50u);
+  while (sim.time() < 0.02) sim.step(); // the water moves 4 mm = 0.2 dp
+  const auto &ps = sim.particles();
+  double diff = 0, change = 0, first_row_ratio = 0;
+  std::size_t first_row = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+      if (ps.kind[i] != ParticleKind::fluid) continue;
+      const auto it = std::find(ids.begin(), ids.end(), ps.id[i]);
+      if (it == ids.end()) continue;
+      const std::size_t k = it - ids.begin();
+      const double d_cont = ps.rho[i] - rho0[k], d_geom = kernel_density(i) - kernel0[k];
+      diff += std::abs(d_cont - d_geom);
+      change += std::abs(d_geom);
+      if (ps.z[i] < c.dp) { first_row_ratio += d_cont / d_geom; ++first_row; }
+    }
+  ASSERT_GT(first_row, 10u);
+  first_row_ratio /= first_row;
+  std::printf("water moving onto a wall: continuity vs kernel density change, relative difference %.4f; "
+              "first row: ratio %.4f over %zu particles\n", diff / change, first_row_ratio, first_row);
+  EXPECT_LT(diff / change, 0.05);
+  EXPECT_NEAR(first_row_ratio, 1.0, 0.05);
+}
 
 TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)
 {
