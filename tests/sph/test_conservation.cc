@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 
 using namespace hyflume::sph;
@@ -20,6 +21,22 @@ SphConfig small_dam_break(TimeIntegrator integrator)
   c.fluid_blocks = {{0, 0, 0.4, 0.4}};
   c.sound_speed = 10 * std::sqrt(9.81 * 0.4);
   c.integrator = integrator;
+  return c;
+}
+/// A block of water without gravity, at zero pressure, with an initial velocity, in a square tank
+/// of side L (dp = 0.02, no shifting).
+SphConfig weightless_block(double L, Rectangle block,
+                           std::function<void(double, double, double &, double &)> velocity)
+{
+  SphConfig c;
+  c.dp = 0.02;
+  c.gravity = 0;
+  c.tank_length = L;
+  c.tank_height = L;
+  c.fluid_blocks = {block};
+  c.initial_velocity = std::move(velocity);
+  c.hydrostatic_initial_pressure = false;
+  c.shifting = false;
   return c;
 }
 } // namespace
@@ -42,18 +59,10 @@ TEST(Conservation, LinearMomentumOfFreeFluid)
 {
   // Without gravity and walls out of reach, the pressure, viscous and diffusive terms are
   // antisymmetric in pairs: the total momentum of a drop with an initial velocity stays put.
-  SphConfig c;
-  c.dp = 0.02;
-  c.gravity = 0;
-  c.tank_length = 4.0;
-  c.tank_height = 4.0;
-  c.fluid_blocks = {{1.5, 1.5, 2.0, 2.0}};
-  c.initial_velocity = [](double x, double z, double &u, double &w) {
+  SphConfig c = weightless_block(4.0, {1.5, 1.5, 2.0, 2.0}, [](double x, double z, double &u, double &w) {
     u = 0.3 + 0.2 * std::sin(5 * z);
     w = 0.1 * std::cos(4 * x);
-  };
-  c.hydrostatic_initial_pressure = false;
-  c.shifting = false;
+  });
   c.sound_speed = 10.0;
   Simulation sim(c);
   auto momentum = [&](double &px, double &pz) {
@@ -105,18 +114,10 @@ TEST(Conservation, ContinuityDensityFollowsTheParticleGeometryAtAWall)
   // velocity it is given; a dummy particle given the mirrored fluid velocity instead of the
   // wall's doubled the compression next to the wall (the cause of the near-wall compaction and
   // volume loss in violent sloshing; docs/theory.md, "Walls").
-  SphConfig c;
-  c.dp = 0.02;
-  c.gravity = 0;
-  c.tank_length = 1.0;
-  c.tank_height = 1.0;
-  c.fluid_blocks = {{0, 0, 1.0, 0.4}};
-  c.initial_velocity = [](double, double, double &u, double &w) {
+  SphConfig c = weightless_block(1.0, {0, 0, 1.0, 0.4}, [](double, double, double &u, double &w) {
     u = 0;
     w = -0.2;
-  };
-  c.hydrostatic_initial_pressure = false;
-  c.shifting = false;
+  });
   c.delta = 0;
   c.alpha = 0;
   c.kinematic_viscosity = 0;
