@@ -71,10 +71,17 @@ void declare_sph_parameters(ParameterHandler &prm)
           "and particles off the walls; projected on the tangent at the free surface.");
   declare(prm, "Maximum shift", "0.1", Patterns::Double(0, 1), "-",
           "Largest shift of a particle in one step, as a fraction of the particle spacing.");
-  declare(prm, "Shifting strength", "0.25", Patterns::Double(0, 1), "-",
-          "Shift per step as a fraction of Sun et al.'s (2017) CFL Ma (2h)^2 grad C. The continuity "
-          "density does not follow the shifts: in long violent runs the fluid loses volume, the more "
-          "the stronger the shifting (docs/theory.md, Particle shifting).");
+  declare(prm, "Shifting strength", "1", Patterns::Double(0, 1), "-",
+          "Shift per step as a fraction of Sun et al.'s (2017) CFL Ma (2h)^2 grad C. Without "
+          "Shifting in continuity the continuity density does not follow the shifts, and in long "
+          "violent runs the fluid loses volume, the more the stronger the shifting (1/10 or less "
+          "then; docs/theory.md, Particle shifting).");
+  declare(prm, "Shifting in continuity", "true", Patterns::Bool(), "-",
+          "Consistent shifting: the divergence of the continuity equation sees the shift of each "
+          "step as a transport velocity (after Sun et al. 2019), so that the density follows the "
+          "particle geometry through the shifts and long violent runs keep their volume "
+          "(docs/theory.md, Particle shifting). Needs the symplectic integrator and Delta > 0: "
+          "with rk4 or plain WCSPH the shifts stay outside the continuity equation (the log says so).");
   declare(prm, "Splash without tension", "true", Patterns::Bool(), "-",
           "Splash whose renormalisation matrix is nearly singular (lambda < 0.001: a lone particle, "
           "a pair, a single file, a clump collapsing to a point) keeps rho >= rho0, so that it "
@@ -257,6 +264,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.shifting = prm.get_bool("Particle shifting");
   c.shifting_max = prm.get_double("Maximum shift");
   c.shifting_strength = prm.get_double("Shifting strength");
+  c.shifting_in_continuity = prm.get_bool("Shifting in continuity");
   c.splash_without_tension = prm.get_bool("Splash without tension");
   c.wall_condition = prm.get("Wall velocity") == "no_slip" ? sph::WallVelocityCondition::no_slip
                                                              : sph::WallVelocityCondition::free_slip;

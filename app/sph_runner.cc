@@ -94,6 +94,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
        << ps.n_fluid << " fluid + " << ps.n_wall << " wall particles, c0 = " << cfg.sound_speed
        << " m/s, h = " << cfg.smoothing_length() << " m, " << threads << " thread(s), output " << dir;
   out.log(head.str());
+  if (cfg.shifting && cfg.shifting_in_continuity && !cfg.shifts_in_continuity())
+    out.log(std::string("note: the continuity equation does not see the particle shifts (SPH/Shifting in "
+                        "continuity needs the symplectic integrator and Delta > 0; here ") +
+            (cfg.integrator == sph::TimeIntegrator::rk4 ? "the integrator is rk4" : "Delta = 0") +
+            "; docs/theory.md, Particle shifting)");
 
   out.open_probes(sim->probe_names());
   out.write_probes(0.0, sim->probe_values());

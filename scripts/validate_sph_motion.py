@@ -438,7 +438,7 @@ def spheric10(build, threads):
                  "that differ in round-off only (5 ms average): +120 % before stop 12 (one thread), +259 % "
                  "at stop 13 with the splash floor off and +298 % with it on (two threads), +93 % at stop 14 "
                  "(the divergence at walls with the wall's own velocity and shifting at 1/4 strength, "
-                 "docs/theory.md); a floor for all "
+                 "docs/theory.md), +38 % at stop 15 (consistent shifting at full strength); a floor for all "
                  "splash with lambda < 0.1 gave +961 %, so only collapsing splash (lambda < 0.001) is "
                  "floored (docs/theory.md, Splash). Single-phase weakly compressible SPH "
                  "has no air cushion and its impact rings acoustically at c0 = 22.3 m/s (negative spikes to "
@@ -563,12 +563,24 @@ def flume(build, threads):
                  f"Depth 1 m, piston stroke {S} m, omega = {omega} rad/s (seed §3.15; kh = {k * d:.3f}, "
                  f"wavelength {Lw:.3f} m), paddle face at x = {x0} m, damping zone 16.4-24.3 m; "
                  f"depth/dp = {d / float(pr['SPH']['Particle spacing']):.0f}. First harmonic fitted over "
-                 f"{t0}-{t1} s.", rows, "The height falls by about 1.3 % per wavelength along the flume at this "
-                 "resolution (the numerical damping of SPH, seed §3.15, which finer particles reduce); at the "
+                 f"{t0}-{t1} s.", rows, decay_note(res) + "At the "
                  "full stroke the wave is moderately nonlinear (kA = 0.14), so its first harmonic is 4 % below "
                  "the crest-to-trough height. The FNPT tank (docs/validation/fnpt_flume_regular) gives the "
                  "first harmonic 6 % below linear at 12 m with the paddle at its mean position. "
                  "Figure: `gauges.png` (grey: analysis window).", res)
+
+
+def decay_note(res):
+    """How the wave height changes along the flume from G2L to G3L (one wavelength), per resolution."""
+    parts = []
+    for key, label in (("H", "25"), ("H_50", "50")):
+        if key in res["G2L"] and key in res["G3L"]:
+            parts.append(f"{100 * (res['G3L'][key] / res['G2L'][key] - 1):+.1f} % at depth/dp = {label}")
+    if not parts:
+        return ""
+    return ("From G2L to G3L (one wavelength) the height changes by " + ", ".join(parts) +
+            " (SPH's numerical damping along the flume, seed §3.15, and the partial standing pattern of the "
+            "reflected wave). ")
 
 
 def solitary(build, threads):
@@ -589,8 +601,12 @@ def solitary(build, threads):
         for g in ("G1", "G2"):
             # first crest only: before the reflected wave comes back. Gauges are zeroed on their
             # still-water reading at t = 0 (the weakly compressible column sits 2.5 mm below d).
+            # The first hump above half the target height: the reflected wave can be the higher.
             e = elevation(p, g)
-            i = int(np.argmax(e))
+            above = e > 0.5 * Ht
+            i0 = int(np.argmax(above))
+            i1 = i0 + int(np.argmax(~above[i0:])) if not above[i0:].all() else len(e)
+            i = i0 + int(np.argmax(e[i0:i1]))
             tm, ym = local_maxima(t[i - 3:i + 4], e[i - 3:i + 4])
             crest[g] = (float(tm[0]), float(ym[0])) if len(tm) else (float(t[i]), float(e[i]))
         c = 2.0 / (crest["G2"][0] - crest["G1"][0])

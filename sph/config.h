@@ -79,7 +79,8 @@ struct SphConfig
   double xsph_epsilon = 0.0;
   bool shifting = true;    // delta+-SPH particle shifting (Sun et al. 2017)
   double shifting_max = 0.1; // cap of the shift per step, as a fraction of dp
-  double shifting_strength = 0.25; // fraction of Sun et al.'s shift CFL Ma (2h)^2 grad C
+  double shifting_strength = 1.0; // fraction of Sun et al.'s shift CFL Ma (2h)^2 grad C
+  bool shifting_in_continuity = true; // the divergence sees the shifts (symplectic only)
   bool splash_without_tension = true; // collapsing splash (lambda < 0.001) keeps rho >= rho0
   WallVelocityCondition wall_condition = WallVelocityCondition::no_slip;
   WallModel wall_model = WallModel::dummy;
@@ -121,6 +122,13 @@ struct SphConfig
   int layers() const;
   double default_cfl() const { return integrator == TimeIntegrator::rk4 ? 1.2 : 0.6; }
   double effective_cfl() const { return cfl > 0 ? cfl : default_cfl(); }
+  /// Whether the divergence sees the shifts (consistent shifting): in the symplectic step only,
+  /// and only with the delta-SPH diffusion, which damps what the divergence of the rough shift
+  /// field puts into the density (plain WCSPH with it blew up in the Zhou dam break).
+  bool shifts_in_continuity() const
+  {
+    return shifting && shifting_in_continuity && integrator == TimeIntegrator::symplectic && delta > 0;
+  }
 };
 
 } // namespace hyflume::sph

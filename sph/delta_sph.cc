@@ -236,7 +236,7 @@ MomentumTerm<laminar> momentum_term(ParticleSet &ps, const SphConfig &c, double 
 }
 ContinuityTerm continuity_term(ParticleSet &ps, const SphConfig &c, double h)
 {
-  return ContinuityTerm{ps.rho.data(), ps.u.data(), ps.w.data(), ps.gx.data(), ps.gz.data(),
+  return ContinuityTerm{ps.rho.data(), ps.u_div.data(), ps.w_div.data(), ps.gx.data(), ps.gz.data(),
                         ps.drho.data(), c.delta * h * c.sound_speed};
 }
 

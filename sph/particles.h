@@ -98,8 +98,9 @@ struct ParticleSet
   std::vector<double> vol;        // volume m/rho [m^2]
   std::vector<double> prho2, prho2_push; // p/rho^2 and max(p, 0)/rho^2, for the pressure force
   std::vector<double> uv, wv;     // velocity used in the laminar viscous term (wall: no/free slip)
-  std::vector<double> u_div, w_div; // velocity seen by the divergence (continuity): fluid u; dummy
-                                    // wall: the wall's own; ghost: its mirrored velocity
+  std::vector<double> u_div, w_div; // velocity seen by the divergence (continuity): fluid u (plus
+                                    // the shift velocity with consistent shifting); dummy wall:
+                                    // the wall's own; ghost: its mirrored velocity (and shift)
   std::vector<double> ax, az;     // acceleration [m/s^2]
   std::vector<double> drho;       // density rate [kg/m^3/s]
   std::vector<double> gx, gz;     // renormalised density gradient <grad rho>^L
@@ -107,7 +108,8 @@ struct ParticleSet
   std::vector<double> lambda;         // smallest eigenvalue of the renormalisation matrix (1 inside,
                                       // about 1/2 at the free surface, 0 for an isolated particle),
                                       // kept across steps for the splash density floor
-  std::vector<double> shift_x, shift_z; // particle-shifting direction (-grad C, projected at the surface)
+  std::vector<double> shift_x, shift_z; // particle-shifting direction (-grad C, projected at the
+                                        // surface), then the step's displacement (compute_shifts)
   std::vector<double> wall_u, wall_w;   // wall particles: velocity of the wall itself
   std::vector<double> wall_ax, wall_az; // wall particles: acceleration of the wall
   SweepScratch sweep;                   // scratch of the sweeps (records, thread shares)

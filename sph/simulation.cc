@@ -180,7 +180,11 @@ void Simulation::step()
     step_rk4(dt);
   else
     step_symplectic(dt);
-  if (config_.shifting) apply_shifting();
+  if (config_.shifting)
+    {
+      if (!config_.shifts_in_continuity()) compute_shifts();
+      apply_shifting();
+    }
   keep_fluid_out_of_walls();
   if (config_.damping.length > 0)
     {
@@ -245,6 +249,13 @@ void Simulation::step_symplectic(double dt)
   drift(false);
   move_walls(time_ + dt);
   apply_wall_boundary(); // wall velocities mirror u^{n+1}
+  if (config_.shifts_in_continuity())
+    {
+      // Consistent shifting: the shifts of this step are known here (their direction comes from
+      // the momentum sweep), so the divergence can see them (docs/theory.md, "Particle shifting").
+      compute_shifts();
+      add_shifts_to_divergence_velocity(dt);
+    }
   {
     ScopedTimer t(stats_.seconds_continuity);
     stats_.pair_interactions += scheme_.continuity(ps, grid_);
@@ -352,15 +363,17 @@ void Simulation::remove_spilled_fluid()
   rebuild_neighbours();
 }
 
-void Simulation::apply_shifting()
+void Simulation::compute_shifts()
 {
   // delta+-SPH (Sun et al. 2017): dr = -s CFL Ma (2h)^2 grad C, with Ma the Mach number of the
   // fastest particle and s the shifting strength; capped per step so a badly resolved splash
-  // cannot be thrown. The continuity density does not see the shifts, so in long violent flow it
-  // drifts from the particle geometry, the more the stronger the shifting: in resonant sloshing
-  // (10 s) the fluid ended 21 / 16 / 5 / 2 % denser than its density said at s = 1 / 1/4 / 1/10 /
-  // 1/20 (1 to 3 % without shifting). The default s = 1/4 keeps the Zhou impact criterion at
-  // H/dp = 50 and 100, s = 1/10 not at 50 (docs/theory.md, "Particle shifting").
+  // cannot be thrown. Turns the direction (shift_x, shift_z, from the momentum sweep) into the
+  // displacement of this step, in place. Unless the divergence sees the shifts
+  // (Shifting in continuity, add_shifts_to_divergence_velocity), the continuity density does not,
+  // and in long violent flow it drifts from the particle geometry, the more the stronger the
+  // shifting: in resonant sloshing (10 s) the fluid ended 21 / 14 / 5 % denser than its density
+  // said at s = 1 / 1/4 / 1/10, and 0.1 % with the consistent form at s = 1 (docs/theory.md,
+  // "Particle shifting").
   const double h = scheme_.smoothing_length();
   const double mach = std::max(max_speed_, 1e-3 * config_.sound_speed) / config_.sound_speed;
   const double coeff = config_.shifting_strength * config_.effective_cfl() * mach * 4.0 * h * h;
@@ -379,11 +392,61 @@ void Simulation::apply_shifting()
           dx *= s;
           dz *= s;
         }
-      ps_.x[i] += dx;
-      ps_.z[i] += dz;
+      ps_.shift_x[i] = dx;
+      ps_.shift_z[i] = dz;
       smax2 = std::max(smax2, dx * dx + dz * dz);
     }
   last_max_shift_ = std::sqrt(smax2);
+}
+
+void Simulation::add_shifts_to_divergence_velocity(double dt)
+{
+  // The shift is a displacement over the step, i.e. a transport velocity dr/dt on top of u
+  // (Sun et al. 2019: the particles move with u + du). The divergence of the continuity equation
+  // sees it, -rho div(u + du), so that the density follows the particle geometry through the
+  // shifts as through the flow. The density update uses this rate over dt/2 at the end of this
+  // step and dt'/2 at the start of the next (the symplectic scheme reuses D rho), about dt in all.
+  // A ghost moves with its mirrored source, so it carries the mirrored shift; dummy walls do not
+  // shift. Sun et al.'s second term, div(rho du), is left out on purpose: in the continuum it
+  // cancels -rho div(du) but for du . grad(rho), which gives the density of an Eulerian field at
+  // the new position instead of the volume the particle now stands for.
+  const double inv = 1.0 / dt;
+  const std::size_t n = ps_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps_.kind[i] == ParticleKind::fluid)
+      {
+        ps_.u_div[i] += inv * ps_.shift_x[i];
+        ps_.w_div[i] += inv * ps_.shift_z[i];
+      }
+  if (ghosts_.empty()) return;
+  const Body &tank = bodies_[0];
+  const double c = std::cos(tank.state.theta), s = std::sin(tank.state.theta);
+  const std::size_t ng = ghosts_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < ng; ++k)
+    {
+      const std::uint32_t gi = ghosts_[k], i = ghost_source_[gi];
+      const std::uint8_t m = ps_.ghost_mirror[gi];
+      double dt_ = c * ps_.shift_x[i] + s * ps_.shift_z[i], dn = -s * ps_.shift_x[i] + c * ps_.shift_z[i];
+      if (m & (mirror_left | mirror_right)) dt_ = -dt_;
+      if (m & (mirror_bottom | mirror_top)) dn = -dn;
+      ps_.u_div[gi] += inv * (c * dt_ - s * dn);
+      ps_.w_div[gi] += inv * (s * dt_ + c * dn);
+    }
+}
+
+void Simulation::apply_shifting()
+{
+  // Moves the fluid by the displacements of compute_shifts.
+  const std::size_t n = ps_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps_.kind[i] == ParticleKind::fluid)
+      {
+        ps_.x[i] += ps_.shift_x[i];
+        ps_.z[i] += ps_.shift_z[i];
+      }
 }
 
 bool Simulation::walls_move() const

@@ -93,6 +93,8 @@ private:
   void step_symplectic(double dt);
   void step_rk4(double dt);
   void check_health();
+  void compute_shifts();
+  void add_shifts_to_divergence_velocity(double dt);
   void apply_shifting();
   void floor_splash_density();
   void remove_spilled_fluid();

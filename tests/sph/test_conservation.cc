@@ -105,6 +105,59 @@ void expect_named_failure(Run &&run, const std::string &what)
 }
 } // namespace
 
+namespace {
+/// Runs c for `duration` and compares, over the fluid particles that `pick` selects at the start,
+/// the change of their continuity density with the change of their exact kernel density
+/// sum_j m_j W_ij over fluid and dummy particles (an independent measure of the particle
+/// geometry). Returns sum |d rho_cont - d rho_kernel| / sum |d rho_kernel|; first_row_ratio is the
+/// mean d rho_cont / d rho_kernel of the picked particles in the first row above the bottom.
+double continuity_against_geometry(const SphConfig &c, double duration,
+                                   const std::function<bool(double x, double z)> &pick,
+                                   double &first_row_ratio, std::size_t &picked, std::size_t &first_row)
+{
+  Simulation sim(c);
+  const WendlandC2 K(c.smoothing_length());
+  auto kernel_density = [&](std::size_t i) {
+    const auto &ps = sim.particles();
+    double s = 0;
+    for (std::size_t j = 0; j < ps.size(); ++j)
+      s += ps.mass[j] * K.W(std::hypot(ps.x[i] - ps.x[j], ps.z[i] - ps.z[j]));
+    return s;
+  };
+  std::vector<std::uint32_t> ids;
+  std::vector<double> rho0, kernel0;
+  {
+    const auto &ps = sim.particles();
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.kind[i] == ParticleKind::fluid && pick(ps.x[i], ps.z[i]))
+        {
+          ids.push_back(ps.id[i]);
+          rho0.push_back(ps.rho[i]);
+          kernel0.push_back(kernel_density(i));
+        }
+  }
+  picked = ids.size();
+  while (sim.time() < duration) sim.step();
+  const auto &ps = sim.particles();
+  double diff = 0, change = 0;
+  first_row_ratio = 0;
+  first_row = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    {
+      if (ps.kind[i] != ParticleKind::fluid) continue;
+      const auto it = std::find(ids.begin(), ids.end(), ps.id[i]);
+      if (it == ids.end()) continue;
+      const std::size_t k = it - ids.begin();
+      const double d_cont = ps.rho[i] - rho0[k], d_geom = kernel_density(i) - kernel0[k];
+      diff += std::abs(d_cont - d_geom);
+      change += std::abs(d_geom);
+      if (ps.z[i] < c.dp) { first_row_ratio += d_cont / d_geom; ++first_row; }
+    }
+  if (first_row > 0) first_row_ratio /= first_row;
+  return diff / change;
+}
+} // namespace
+
 TEST(Conservation, ContinuityDensityFollowsTheParticleGeometryAtAWall)
 {
   // Water moving down onto the bottom (no gravity, no diffusion, no shifting): the continuity
@@ -122,51 +175,52 @@ TEST(Conservation, ContinuityDensityFollowsTheParticleGeometryAtAWall)
   c.alpha = 0;
   c.kinematic_viscosity = 0;
   c.sound_speed = 10.0;
-  Simulation sim(c);
-  const WendlandC2 K(c.smoothing_length());
-  auto kernel_density = [&](std::size_t i) {
-    const auto &ps = sim.particles();
-    double s = 0;
-    for (std::size_t j = 0; j < ps.size(); ++j)
-      s += ps.mass[j] * K.W(std::hypot(ps.x[i] - ps.x[j], ps.z[i] - ps.z[j]));
-    return s;
-  };
-  // Fluid particles within the kernel support of the bottom, away from the side walls, by id.
-  std::vector<std::uint32_t> ids;
-  std::vector<double> rho0, kernel0;
-  {
-    const auto &ps = sim.particles();
-    for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.kind[i] == ParticleKind::fluid && ps.z[i] < 2 * c.smoothing_length() && ps.x[i] > 0.2 &&
-          ps.x[i] < 0.8)
-        {
-          ids.push_back(ps.id[i]);
-          rho0.push_back(ps.rho[i]);
-          kernel0.push_back(kernel_density(i));
-        }
-  }
-  ASSERT_GT(ids.size(), 50u);
-  while (sim.time() < 0.02) sim.step(); // the water moves 4 mm = 0.2 dp
-  const auto &ps = sim.particles();
-  double diff = 0, change = 0, first_row_ratio = 0;
-  std::size_t first_row = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    {
-      if (ps.kind[i] != ParticleKind::fluid) continue;
-      const auto it = std::find(ids.begin(), ids.end(), ps.id[i]);
-      if (it == ids.end()) continue;
-      const std::size_t k = it - ids.begin();
-      const double d_cont = ps.rho[i] - rho0[k], d_geom = kernel_density(i) - kernel0[k];
-      diff += std::abs(d_cont - d_geom);
-      change += std::abs(d_geom);
-      if (ps.z[i] < c.dp) { first_row_ratio += d_cont / d_geom; ++first_row; }
-    }
+  // Fluid particles within the kernel support of the bottom, away from the side walls; the
+  // water moves 4 mm = 0.2 dp.
+  const double h = c.smoothing_length();
+  double ratio = 0;
+  std::size_t picked = 0, first_row = 0;
+  const double rel = continuity_against_geometry(
+    c, 0.02, [h](double x, double z) { return z < 2 * h && x > 0.2 && x < 0.8; }, ratio, picked, first_row);
+  ASSERT_GT(picked, 50u);
   ASSERT_GT(first_row, 10u);
-  first_row_ratio /= first_row;
   std::printf("water moving onto a wall: continuity vs kernel density change, relative difference %.4f; "
-              "first row: ratio %.4f over %zu particles\n", diff / change, first_row_ratio, first_row);
-  EXPECT_LT(diff / change, 0.05);
-  EXPECT_NEAR(first_row_ratio, 1.0, 0.05);
+              "first row: ratio %.4f over %zu particles\n", rel, ratio, first_row);
+  EXPECT_LT(rel, 0.05);
+  EXPECT_NEAR(ratio, 1.0, 0.05);
+}
+
+TEST(Conservation, ContinuityDensityFollowsTheShiftsWhenShiftingIsConsistent)
+{
+  // A sheared block in a closed box (no gravity): the shear disorders the lattice and Sun et al.'s
+  // shifting at full strength moves the particles back towards a regular one. The delta-SPH
+  // diffusion stays on (consistent shifting needs it, SphConfig::shifts_in_continuity); it also
+  // changes the continuity density, by far less than the shifts.
+  // With SPH/Shifting in continuity the divergence sees the shifts as a transport velocity, and
+  // the continuity density must follow the kernel density sum_j m_j W_ij through them, as it
+  // does through the flow (the test above); without, it does not see them.
+  SphConfig c = weightless_block(1.0, {0, 0, 1.0, 1.0}, [](double x, double z, double &u, double &w) {
+    u = 0.3 * std::sin(M_PI * x) * std::cos(M_PI * z);
+    w = -0.3 * std::cos(M_PI * x) * std::sin(M_PI * z);
+  });
+  c.tank_closed_top = true;
+  c.kinematic_viscosity = 0;
+  c.sound_speed = 10.0;
+  c.shifting = true;
+  c.shifting_strength = 1.0;
+  const double h = c.smoothing_length();
+  auto bulk = [h](double x, double z) { return x > 2 * h && x < 1 - 2 * h && z > 2 * h && z < 1 - 2 * h; };
+  double ratio = 0;
+  std::size_t picked = 0, first_row = 0;
+  c.shifting_in_continuity = false;
+  const double rel_plain = continuity_against_geometry(c, 0.3, bulk, ratio, picked, first_row);
+  c.shifting_in_continuity = true;
+  const double rel_consistent = continuity_against_geometry(c, 0.3, bulk, ratio, picked, first_row);
+  ASSERT_GT(picked, 1000u);
+  std::printf("sheared block with shifting: continuity vs kernel density change, relative difference "
+              "%.4f (shifting in continuity), %.4f (not)\n", rel_consistent, rel_plain);
+  EXPECT_LT(rel_consistent, 0.1);
+  EXPECT_GT(rel_plain, 2 * rel_consistent);
 }
 
 TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)

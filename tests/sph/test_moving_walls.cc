@@ -150,11 +150,17 @@ void expect_tilt(WallModel model, const char *name, bool shifting)
 
 TEST(MovingWalls, AcceleratedTankHoldsTheTiltedHydrostaticPressure)
 {
-  // The wall model alone, without particle shifting, as the bundled non-violent cases run. With
-  // shifting the tilt comes out 2.0 % low (strength 1/4; 4.0 % at Sun et al.'s full strength):
-  // shifting moves particles without the continuity density following them (docs/theory.md,
-  // "Particle shifting").
+  // The wall model alone, without particle shifting, as the bundled non-violent cases run.
   expect_tilt(WallModel::dummy, "dummy", false);
+}
+
+TEST(MovingWalls, AcceleratedTankWithConsistentShiftingHoldsTheTiltedHydrostaticPressure)
+{
+  // With the default shifting (Sun et al.'s full strength, the divergence seeing the shifts). When
+  // the continuity density did not follow the shifts, the tilt came out 2.0 % low at strength 1/4
+  // and 4.0 % low at full strength (docs/theory.md, "Particle shifting").
+  expect_tilt(WallModel::dummy, "dummy", true);
+  expect_tilt(WallModel::ghost, "ghost", true);
 }
 
 TEST(MovingWalls, AcceleratedTankWithGhostWallsHoldsTheTiltedHydrostaticPressure)
