@@ -564,8 +564,9 @@ def flume(build, threads):
                  f"wavelength {Lw:.3f} m), paddle face at x = {x0} m, damping zone 16.4-24.3 m; "
                  f"depth/dp = {d / float(pr['SPH']['Particle spacing']):.0f}. First harmonic fitted over "
                  f"{t0}-{t1} s.", rows, decay_note(res) + "At the "
-                 "full stroke the wave is moderately nonlinear (kA = 0.14), so its first harmonic is 4 % below "
-                 "the crest-to-trough height. The FNPT tank (docs/validation/fnpt_flume_regular) gives the "
+                 "full stroke the wave is moderately nonlinear (kA = 0.14), so its first harmonic is "
+                 f"{100 * (1 - res['G2L']['H_first_harmonic'] / res['G2L']['H']):.0f} % below the crest-to-trough "
+                 "height at G2L. The FNPT tank (docs/validation/fnpt_flume_regular) gives the "
                  "first harmonic 6 % below linear at 12 m with the paddle at its mean position. "
                  "Figure: `gauges.png` (grey: analysis window).", res)
 
