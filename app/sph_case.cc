@@ -71,10 +71,11 @@ void declare_sph_parameters(ParameterHandler &prm)
           "and particles off the walls; projected on the tangent at the free surface.");
   declare(prm, "Maximum shift", "0.1", Patterns::Double(0, 1), "-",
           "Largest shift of a particle in one step, as a fraction of the particle spacing.");
-  declare(prm, "Shifting strength", "1", Patterns::Double(0, 1), "-",
-          "Shift per step as a fraction of Sun et al.'s (2017) CFL Ma (2h)^2 grad C. Without "
-          "Shifting in continuity the continuity density does not follow the shifts, and in long "
-          "violent runs the fluid loses volume, the more the stronger the shifting (1/10 or less "
+  declare(prm, "Shifting strength", "auto", Patterns::Anything(), "-",
+          "Shift per step as a fraction of Sun et al.'s (2017) CFL Ma (2h)^2 grad C: a number in "
+          "[0, 1], or auto: 1 when the continuity equation sees the shifts (Shifting in continuity, "
+          "symplectic integrator, Delta > 0), 1/4 otherwise. Where it does not see them the fluid "
+          "loses volume in long violent runs, the more the stronger the shifting (1/10 or less "
           "then; docs/theory.md, Particle shifting).");
   declare(prm, "Shifting in continuity", "true", Patterns::Bool(), "-",
           "Consistent shifting: the divergence of the continuity equation sees the shift of each "
@@ -263,7 +264,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.xsph_epsilon = prm.get_double("XSPH epsilon");
   c.shifting = prm.get_bool("Particle shifting");
   c.shifting_max = prm.get_double("Maximum shift");
-  c.shifting_strength = prm.get_double("Shifting strength");
+  const std::string strength = trim(prm.get("Shifting strength"));
   c.shifting_in_continuity = prm.get_bool("Shifting in continuity");
   c.splash_without_tension = prm.get_bool("Splash without tension");
   c.wall_condition = prm.get("Wall velocity") == "no_slip" ? sph::WallVelocityCondition::no_slip
@@ -279,6 +280,22 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.dt_max = prm.get_double("Maximum time step");
   prm.leave_subsection();
   prm.leave_subsection();
+  // auto: Sun et al.'s full strength where the continuity equation follows the shifts, 1/4
+  // where it does not (the stop-14 default; docs/theory.md, "Particle shifting").
+  if (strength == "auto")
+    {
+      c.shifting_strength = c.shifts_in_continuity() ? 1.0 : 0.25;
+    }
+  else
+    {
+      std::size_t used = 0;
+      double v = -1;
+      try { v = std::stod(strength, &used); }
+      catch (const std::exception &) { used = 0; }
+      if (used != strength.size() || !(v >= 0 && v <= 1))
+        refuse(file, "SPH/Shifting strength", "is '" + strength + "'", "auto, or a number in [0, 1]");
+      c.shifting_strength = v;
+    }
 
   prm.enter_subsection("Probes");
   std::set<std::string> names{"t", "mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed", "damping_loss"};

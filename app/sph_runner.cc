@@ -82,7 +82,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
                     {"smoothing_length", cfg.smoothing_length()},
                     {"support_radius", cfg.support_radius()},
                     {"wall_layers", cfg.layers()},
-                    {"cfl", cfg.effective_cfl()}};
+                    {"cfl", cfg.effective_cfl()},
+                    {"shifting_strength", cfg.shifting ? cfg.shifting_strength : 0.0},
+                    {"shifts_in_continuity", cfg.shifts_in_continuity()}};
   run["particles"] = {{"fluid", ps.n_fluid}, {"wall", ps.n_wall}, {"total", ps.size()}};
   run["threads"] = threads;
   run["end_time"] = rs.end_time;
@@ -98,7 +100,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     out.log(std::string("note: the continuity equation does not see the particle shifts (SPH/Shifting in "
                         "continuity needs the symplectic integrator and Delta > 0; here ") +
             (cfg.integrator == sph::TimeIntegrator::rk4 ? "the integrator is rk4" : "Delta = 0") +
-            "; docs/theory.md, Particle shifting)");
+            "; shifting strength " + std::to_string(cfg.shifting_strength) + "; docs/theory.md, Particle shifting)");
 
   out.open_probes(sim->probe_names());
   out.write_probes(0.0, sim->probe_values());
