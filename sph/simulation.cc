@@ -26,6 +26,17 @@ struct ScopedTimer
   double &acc_;
   Clock::time_point t0_;
 };
+/// A vector (vx, vz) mirrored across the walls of a tank turned by theta (c = cos, s = sin) that the
+/// ghost mirror bits m name: its component along the tank's x axis reversed for a side wall, along
+/// its z axis for the bottom or lid (both for a corner ghost; both as well for a no-slip reversal).
+void mirror_in_tank_axes(std::uint8_t m, double c, double s, double &vx, double &vz)
+{
+  double t = c * vx + s * vz, n = -s * vx + c * vz;
+  if (m & (mirror_left | mirror_right)) t = -t;
+  if (m & (mirror_bottom | mirror_top)) n = -n;
+  vx = c * t - s * n;
+  vz = s * t + c * n;
+}
 } // namespace
 
 KernelType kernel_type_from_string(const std::string &name)
@@ -427,12 +438,10 @@ void Simulation::add_shifts_to_divergence_velocity(double dt)
   for (std::size_t k = 0; k < ng; ++k)
     {
       const std::uint32_t gi = ghosts_[k], i = ghost_source_[gi];
-      const std::uint8_t m = ps_.ghost_mirror[gi];
-      double dt_ = c * ps_.shift_x[i] + s * ps_.shift_z[i], dn = -s * ps_.shift_x[i] + c * ps_.shift_z[i];
-      if (m & (mirror_left | mirror_right)) dt_ = -dt_;
-      if (m & (mirror_bottom | mirror_top)) dn = -dn;
-      ps_.u_div[gi] += inv * (c * dt_ - s * dn);
-      ps_.w_div[gi] += inv * (s * dt_ + c * dn);
+      double dx = ps_.shift_x[i], dz = ps_.shift_z[i];
+      mirror_in_tank_axes(ps_.ghost_mirror[gi], c, s, dx, dz);
+      ps_.u_div[gi] += inv * dx;
+      ps_.w_div[gi] += inv * dz;
     }
 }
 
@@ -584,22 +593,22 @@ void Simulation::update_ghosts()
           tank.state.kinematics(ps_.x[i], ps_.z[i], xc, zc, vxi, vzi, axi, azi);
           tank.state.kinematics(xg, zg, xc, zc, vxg, vzg, axg, azg);
         }
-      // relative velocity in tank axes
+      // velocity relative to the tank: normal part reversed (free slip), or all of it (no slip)
       const double ur = ps_.u[i] - vxi, wr = ps_.w[i] - vzi;
-      double ut = c * ur + s * wr, wt = -s * ur + c * wr;
-      const double ut_v = -ut, wt_v = -wt;
-      if (m & (mirror_left | mirror_right)) ut = -ut;
-      if (m & (mirror_bottom | mirror_top)) wt = -wt;
+      double uf = ur, wf = wr;
+      mirror_in_tank_axes(m, c, s, uf, wf);
       ps_.x[gi] = xg;
       ps_.z[gi] = zg;
       ps_.xs[gi] = xg;
       ps_.zs[gi] = zg;
-      ps_.u[gi] = ps_.u_div[gi] = c * ut - s * wt + vxg;
-      ps_.w[gi] = ps_.w_div[gi] = s * ut + c * wt + vzg; // ghosts move with their mirrored velocity
+      ps_.u[gi] = ps_.u_div[gi] = uf + vxg;
+      ps_.w[gi] = ps_.w_div[gi] = wf + vzg; // ghosts move with their mirrored velocity
       if (no_slip)
         {
-          ps_.uv[gi] = c * ut_v - s * wt_v + vxg;
-          ps_.wv[gi] = s * ut_v + c * wt_v + vzg;
+          double un = ur, wn = wr;
+          mirror_in_tank_axes(mirror_left | mirror_bottom, c, s, un, wn);
+          ps_.uv[gi] = un + vxg;
+          ps_.wv[gi] = wn + vzg;
         }
       else
         {
