@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -267,6 +269,47 @@ TEST(Walls, UpdateForTheContinuityWritesWhatTheContinuityReadsAsTheFullOne)
       ASSERT_EQ(cont.prho2[i], full.prho2[i]) << "particle " << i;
     }
   EXPECT_GT(wet, 60u); // the bottom under the flow and the foot of the right wall
+}
+
+TEST(Threads, ResultsDoNotDependOnTheNumberOfThreads)
+{
+  // Each particle's sums are taken over its own neighbours in one order whatever thread takes it,
+  // and the thread shares fed back from the timings (ThreadBalance) only move which thread that
+  // is: a dam break past its first impact gives the same bits on 1, 2 and 3 threads, with dummy
+  // and with ghost walls.
+  for (WallModel walls : {WallModel::dummy, WallModel::ghost})
+    {
+      SphConfig c = small_dam_break(TimeIntegrator::symplectic);
+      c.wall_model = walls;
+      std::vector<ParticleSet> results;
+      std::vector<std::size_t> steps;
+      const int before = omp_get_max_threads();
+      for (int threads : {1, 2, 3})
+        {
+          omp_set_num_threads(threads);
+          Simulation sim(c);
+          while (sim.time() < 0.45) sim.step(); // the front has hit the right wall and runs up it
+          results.push_back(sim.particles());
+          steps.push_back(sim.statistics().steps);
+        }
+      omp_set_num_threads(before);
+      const ParticleSet &a = results[0];
+      for (std::size_t r = 1; r < results.size(); ++r)
+        {
+          const ParticleSet &b = results[r];
+          ASSERT_EQ(steps[r], steps[0]);
+          ASSERT_EQ(b.size(), a.size());
+          for (std::size_t i = 0; i < a.size(); ++i)
+            {
+              ASSERT_EQ(b.id[i], a.id[i]) << "particle " << i << ", " << r + 1 << " threads";
+              ASSERT_EQ(b.x[i], a.x[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
+              ASSERT_EQ(b.z[i], a.z[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
+              ASSERT_EQ(b.u[i], a.u[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
+              ASSERT_EQ(b.w[i], a.w[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
+              ASSERT_EQ(b.rho[i], a.rho[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
+            }
+        }
+    }
 }
 
 TEST(Failure, EscapedParticleStopsTheRunWithWhereAndWhen)
