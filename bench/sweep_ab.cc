@@ -1,0 +1,142 @@
+// Interleaved A/B timing of the SPH sweeps on one frozen state of the Zhou dam break.
+//
+// The VM this project is measured on changes speed by 10-20 % from one minute to the next
+// (docs/performance.md), more than most changes to a sweep gain, so whole runs side by side
+// (scripts/bench_side_by_side.py) cannot resolve a few per cent. This program freezes one state
+// of the dam break (run to --at seconds), prepares it once for each variant, and then times the
+// variants' sweeps in turn, many times over, so that every variant sees the same spells of the
+// machine; it reports the fastest and the median of each. Variants: the neighbour grid's reach
+// (cells of R (1 + skin) / reach; a fluid particle's candidates come from the (2 reach + 1)^2
+// cells around it). Sweeps timed: the density-gradient + shifting + momentum sweep, the
+// continuity sweep, and the full wall update, as a step runs them.
+//
+//   build/bench/sweep_ab [--spacing 0.005] [--at 0.5] [--reps 40] [--threads 2] [--reach 1,2,3]
+#include "sph/config.h"
+#include "sph/geometry.h"
+#include "sph/neighbour_search.h"
+#include "sph/simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace hyflume::sph;
+
+namespace {
+struct Variant
+{
+  int reach = 2;
+  ParticleSet ps;
+  CellGrid grid;
+  NeighbourList walls, mirror;
+  std::vector<double> momentum, continuity, wall_update; // seconds per repetition
+  std::size_t pairs = 0;
+};
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double seconds_of(const std::function<void()> &f)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+int main(int argc, char **argv)
+{
+  double dp = 0.005, at = 0.5;
+  int reps = 40, threads = 2;
+  std::vector<int> reaches{1, 2, 3};
+  for (int a = 1; a + 1 < argc; a += 2)
+    {
+      const std::string k = argv[a], v = argv[a + 1];
+      if (k == "--spacing") dp = std::atof(v.c_str());
+      else if (k == "--at") at = std::atof(v.c_str());
+      else if (k == "--reps") reps = std::atoi(v.c_str());
+      else if (k == "--threads") threads = std::atoi(v.c_str());
+      else if (k == "--reach")
+        {
+          reaches.clear();
+          std::stringstream ss(v);
+          for (std::string item; std::getline(ss, item, ',');) reaches.push_back(std::atoi(item.c_str()));
+        }
+      else
+        {
+          std::fprintf(stderr, "sweep_ab: unknown option %s (allowed: --spacing --at --reps --threads --reach)\n", k.c_str());
+          return 2;
+        }
+    }
+  omp_set_num_threads(threads);
+  // cases/dambreak_zhou.prm: H = 0.6 m, W = 1.2 m, tank 3.22 m x 1.8 m, open top, c0 = 10 sqrt(gH).
+  SphConfig c;
+  c.dp = dp;
+  c.tank_length = 3.22;
+  c.tank_height = 1.8;
+  c.tank_closed_top = false;
+  c.fluid_blocks = {{0, 0, 1.2, 0.6}};
+  c.sound_speed = 10 * std::sqrt(9.81 * 0.6);
+  Simulation sim(c);
+  while (sim.time() < at) sim.step();
+  const double R = sim.scheme().support_radius(), list_radius = R * (1.0 + c.skin);
+  std::printf("Zhou dam break, dp = %g m, state at t = %.3f s: %zu fluid + %zu wall particles, %d threads\n", dp,
+              sim.time(), sim.particles().n_fluid, sim.particles().n_wall, threads);
+
+  std::vector<Variant> variants(reaches.size());
+  for (std::size_t k = 0; k < reaches.size(); ++k)
+    {
+      Variant &v = variants[k];
+      v.reach = reaches[k];
+      v.ps = sim.particles();
+      v.grid.setup(domain_box(c), list_radius, v.reach);
+      std::vector<std::uint32_t> perm;
+      v.grid.sort(v.ps.x, v.ps.z, perm);
+      v.ps.reorder(perm);
+      v.grid.index_sorted(v.ps.x, v.ps.z);
+      v.walls.build(v.ps, v.grid, list_radius, NeighbourList::Around::wall);
+      v.mirror.build(v.ps, v.grid, list_radius, NeighbourList::Around::wall_mirror);
+      sim.scheme().equation_of_state(v.ps);
+      sim.scheme().wall_boundary(v.ps, v.walls, v.mirror, false);
+    }
+  // Warm-up, then the variants in turn, the order rotated every repetition.
+  for (int r = -3; r < reps; ++r)
+    for (std::size_t q = 0; q < variants.size(); ++q)
+      {
+        Variant &v = variants[(q + static_cast<std::size_t>(std::max(r, 0))) % variants.size()];
+        const double tw = seconds_of([&] { sim.scheme().wall_boundary(v.ps, v.walls, v.mirror, false); });
+        std::size_t pairs = 0;
+        const double tm = seconds_of([&] { pairs += sim.scheme().density_gradient_and_momentum(v.ps, v.grid); });
+        const double tc = seconds_of([&] { pairs += sim.scheme().continuity(v.ps, v.grid); });
+        if (r < 0) continue;
+        v.wall_update.push_back(tw);
+        v.momentum.push_back(tm);
+        v.continuity.push_back(tc);
+        v.pairs = pairs;
+      }
+  const double nf = static_cast<double>(sim.particles().n_fluid);
+  std::printf("%-6s %-26s %-26s %-26s %s\n", "reach", "momentum sweep [ns/fluid]", "continuity sweep", "wall update", "pairs/fluid");
+  std::printf("%-6s %-26s %-26s %-26s\n", "", "fastest / median", "fastest / median", "fastest / median");
+  for (const Variant &v : variants)
+    {
+      auto col = [nf](const std::vector<double> &t) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.1f / %.1f", *std::min_element(t.begin(), t.end()) / nf * 1e9, median(t) / nf * 1e9);
+        return std::string(b);
+      };
+      std::printf("%-6d %-26s %-26s %-26s %.1f\n", v.reach, col(v.momentum).c_str(), col(v.continuity).c_str(),
+                  col(v.wall_update).c_str(), static_cast<double>(v.pairs) / nf);
+    }
+  return 0;
+}
