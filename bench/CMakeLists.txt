@@ -1,3 +1,3 @@
 # bench/: micro-benchmarks of the SPH hot loops (not tests; docs/performance.md says how each is run).
 add_executable(sweep_ab sweep_ab.cc)
-target_link_libraries(sweep_ab PRIVATE hyflume_sph hyflume_fast_flags)
+target_link_libraries(sweep_ab PRIVATE hyflume_sph hyflume_fast_flags CLI11::CLI11)

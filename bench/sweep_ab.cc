@@ -11,10 +11,13 @@
 // continuity sweep, and the full wall update, as a step runs them.
 //
 //   build/bench/sweep_ab [--spacing 0.005] [--at 0.5] [--reps 40] [--threads 2] [--reach 1,2,3]
+//   (bad options: exit code 2 with CLI11's message)
 #include "sph/config.h"
 #include "sph/geometry.h"
 #include "sph/neighbour_search.h"
 #include "sph/simulation.h"
+
+#include <CLI/CLI.hpp>
 
 #include <omp.h>
 
@@ -24,7 +27,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -60,24 +62,19 @@ int main(int argc, char **argv)
   double dp = 0.005, at = 0.5;
   int reps = 40, threads = 2;
   std::vector<int> reaches{1, 2, 3};
-  for (int a = 1; a + 1 < argc; a += 2)
+  CLI::App app{"Interleaved timing of the SPH sweeps on one frozen state of the Zhou dam break"};
+  app.add_option("--spacing", dp, "particle spacing [m] (H = 0.6 m)")->check(CLI::Range(0.002, 0.1));
+  app.add_option("--at", at, "time of the frozen state [s]")->check(CLI::Range(0.0, 2.0));
+  app.add_option("--reps", reps, "timed repetitions of each variant")->check(CLI::Range(1, 100000));
+  app.add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+  app.add_option("--reach", reaches, "grid reaches to compare")->delimiter(',')->check(CLI::Range(1, CellGrid::max_reach));
+  try
     {
-      const std::string k = argv[a], v = argv[a + 1];
-      if (k == "--spacing") dp = std::atof(v.c_str());
-      else if (k == "--at") at = std::atof(v.c_str());
-      else if (k == "--reps") reps = std::atoi(v.c_str());
-      else if (k == "--threads") threads = std::atoi(v.c_str());
-      else if (k == "--reach")
-        {
-          reaches.clear();
-          std::stringstream ss(v);
-          for (std::string item; std::getline(ss, item, ',');) reaches.push_back(std::atoi(item.c_str()));
-        }
-      else
-        {
-          std::fprintf(stderr, "sweep_ab: unknown option %s (allowed: --spacing --at --reps --threads --reach)\n", k.c_str());
-          return 2;
-        }
+      app.parse(argc, argv);
+    }
+  catch (const CLI::ParseError &e)
+    {
+      return app.exit(e) == 0 ? 0 : 2; // --help: 0; a bad option: 2, as hyflume
     }
   omp_set_num_threads(threads);
   // cases/dambreak_zhou.prm: H = 0.6 m, W = 1.2 m, tank 3.22 m x 1.8 m, open top, c0 = 10 sqrt(gH).

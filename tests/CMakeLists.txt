@@ -84,3 +84,11 @@ set_tests_properties(cli.check_prints_parameters PROPERTIES
   PASS_REGULAR_EXPRESSION "SPH/Particle spacing = 0.01 .*unit: m.*derived: sound speed c0"
   LABELS "cli")
 set_tests_properties(cli.run_outputs PROPERTIES LABELS "cli")
+
+# The sweep benchmark (bench/sweep_ab) runs and prints its table: a smoke test at a coarse spacing
+# that keeps it working (it times nothing here and asserts no time).
+add_test(NAME bench.sweep_ab_runs
+         COMMAND $<TARGET_FILE:sweep_ab> --spacing 0.03 --at 0.05 --reps 2 --threads 2 --reach 1,3)
+set_tests_properties(bench.sweep_ab_runs PROPERTIES
+  PASS_REGULAR_EXPRESSION "\n1 +[0-9.]+ / [0-9.]+ +[0-9.]+ / [0-9.]+ +[0-9.]+ / [0-9.]+ +[0-9.]+\n3 +[0-9.]+ / [0-9.]+"
+  LABELS "cli")
