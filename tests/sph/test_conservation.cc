@@ -299,15 +299,13 @@ TEST(Threads, ResultsDoNotDependOnTheNumberOfThreads)
           const ParticleSet &b = results[r];
           ASSERT_EQ(steps[r], steps[0]);
           ASSERT_EQ(b.size(), a.size());
-          for (std::size_t i = 0; i < a.size(); ++i)
-            {
-              ASSERT_EQ(b.id[i], a.id[i]) << "particle " << i << ", " << r + 1 << " threads";
-              ASSERT_EQ(b.x[i], a.x[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
-              ASSERT_EQ(b.z[i], a.z[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
-              ASSERT_EQ(b.u[i], a.u[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
-              ASSERT_EQ(b.w[i], a.w[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
-              ASSERT_EQ(b.rho[i], a.rho[i]) << "particle " << a.id[i] << ", " << r + 1 << " threads";
-            }
+          ASSERT_EQ(b.id, a.id) << r + 1 << " threads";
+          const std::pair<const char *, std::vector<double> ParticleSet::*> fields[] = {
+            {"x", &ParticleSet::x}, {"z", &ParticleSet::z}, {"u", &ParticleSet::u},
+            {"w", &ParticleSet::w}, {"rho", &ParticleSet::rho}};
+          for (const auto &[name, field] : fields)
+            for (std::size_t i = 0; i < a.size(); ++i)
+              ASSERT_EQ((b.*field)[i], (a.*field)[i]) << name << " of particle " << a.id[i] << ", " << r + 1 << " threads";
         }
     }
 }
