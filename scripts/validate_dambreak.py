@@ -45,10 +45,12 @@ def first_two(columns):
     return columns[k[0]], columns[k[1]]
 
 
-def run(build, case, out, sets):
+def run(build, case, out, sets, extra=()):
+    """Runs a bundled case with --set overrides (and extra arguments such as --threads=2)."""
     cmd = [os.path.join(build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", case), "--out", out]
     for s in sets:
         cmd += ["--set", s]
+    cmd += list(extra)
     t0 = time.time()
     print("running:", " ".join(cmd), flush=True)
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
