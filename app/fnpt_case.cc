@@ -93,7 +93,11 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "imaginary axis: use it with a Filter interval (design notes §1.7).");
   declare(prm, "Filter interval", "0", Patterns::Integer(0, 1000000), "-",
           "Apply the 5-point Longuet-Higgins & Cokelet (1976) filter to eta and phi~ every N steps; 0: never "
-          "(RK4 damps the 2dx mode itself; design notes §1.8). Degree <= 2 only.");
+          "(RK4 damps the 2dx mode itself; design notes §1.8). Degree <= 2 only. Each application also damps "
+          "the resolved waves, by 1 - (10 + 8 cos(2 pi/n) - 2 cos(4 pi/n))/16 with n surface nodes per "
+          "wavelength (0.15 % at n = 16, 0.003 % at 42), so its cost to a wave grows with the steps per "
+          "period over N: filtering every 10 of 50 steps took 8 % of the height over 9 wavelengths at n = 16 "
+          "(docs/validation/cost_accuracy).");
   prm.leave_subsection();
   prm.enter_subsection("Initial condition");
   declare(prm, "Elevation", "0", Patterns::Anything(), "m",

@@ -11,8 +11,15 @@ the same quantities against the finest run (self-convergence), and the Martin & 
 against the experiment. Writes cost_accuracy.png and results.json into docs/validation/cost_accuracy/
 (its README.md is written by hand from them).
 
+With --fnpt, the FNPT flume instead (cases/fnpt_flume_regular.prm made 12 wavelengths long plus a
+two-wavelength damping zone, stroke 0.01 m so that linear theory holds): the first-harmonic wave
+height 1 and 9 wavelengths from the paddle against the linear piston transfer function, and the
+phase change between the two against linear dispersion, for 8 ... 32 surface nodes per wavelength
+and 25 ... 100 steps per period, against the wall seconds per wave period; writes
+fnpt_cost_accuracy.png and fnpt_results.json.
+
 usage: cost_accuracy.py [--build build] [--work docs/validation/work/cost] [--threads 2]
-                        [--zhou 20,30,50,70,100,140] [--mm 25,50,100]
+                        [--zhou 20,30,50,70,100,140] [--mm 25,50,100] [--fnpt]
 Run it on an idle machine (the wall times are the cost axis). About 5 minutes with the defaults.
 """
 import argparse
@@ -31,6 +38,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from refdata import probes, refdata  # noqa: E402
 from validate_dambreak import A_MM, G, H_ZHOU, first_two, impact_time, run, window_mean  # noqa: E402
+from fnpt_validation import harmonics, wavenumber  # noqa: E402
 
 
 def ints(text):
@@ -45,9 +53,12 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--zhou", type=ints, default=[20, 30, 50, 70, 100, 140])
     ap.add_argument("--mm", type=ints, default=[25, 50, 100])
+    ap.add_argument("--fnpt", action="store_true", help="the FNPT flume instead of the SPH dam breaks")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
+    if a.fnpt:
+        return fnpt_flume(a)
     threads = [f"--threads={a.threads}"]
     norm = 1000 * G * H_ZHOU
     exp1 = refdata("dambreak_zhou_buchner_pressure_P1_exp.csv")
@@ -143,6 +154,93 @@ def main():
               f"mean P1 {100 * r['P1']['mean_error']:+.1f} %, P1_adami {100 * r['P1_adami']['mean_error']:+.1f} %")
     for n in a.mm:
         print(f"M&M a/dp={n}: {mm[n]['wall_seconds_per_simulated_second']:.2f} s/s, front max {100 * mm[n]['front_error_max']:.1f} %")
+
+
+def fnpt_flume(a):
+    """Wave height and phase along a 12-wavelength FNPT flume against linear theory, by resolution."""
+    depth, omega, stroke = 1.0, 3.13, 0.01
+    period = 2 * np.pi / omega
+    k = wavenumber(omega, depth)
+    wavelength = 2 * np.pi / k
+    kh = k * depth
+    height_tf = stroke * 2 * (np.cosh(2 * kh) - 1) / (np.sinh(2 * kh) + 2 * kh)  # piston, seed eq. 3.53
+    cg = omega / k / 2 * (1 + 2 * kh / np.sinh(2 * kh))
+    length = 14 * wavelength  # 12 wavelengths and a two-wavelength damping zone
+    x1, x9 = 1 * wavelength, 9 * wavelength
+    t_end = 4 + x9 / cg + 12 * period  # ramp, front at 9 L, then 12 periods
+    window = (t_end - 6 * period, t_end)
+    # (nodes per wavelength, steps per period, filter interval): the case's 5-point filter every 10
+    # steps, and no filter, by mesh; and without the filter by time step.
+    variants = ([(n, 50, 10) for n in (8, 12, 16, 24, 32)] + [(n, 50, 0) for n in (8, 12, 16, 24, 32)]
+                + [(16, 25, 0), (16, 100, 0)])
+    results = {"threads": a.threads, "wavelength": wavelength, "height_transfer_function": height_tf,
+               "gauges": [x1, x9], "window": list(window), "runs": {}}
+    rows = []
+    for nodes, steps, filt in variants:
+        cells = int(round(nodes / 2 * length / wavelength))
+        out = os.path.join(a.work, f"fnpt_{nodes}_{steps}_{filt}")
+        cmd = [os.path.join(a.build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", "fnpt_flume_regular.prm"),
+               "--out", out, f"--threads={a.threads}"]
+        sets = [f"Geometry/Length={length:.4f}", f"FNPT/Mesh/Cells along x={cells}",
+                f"FNPT/Time stepping/Steps per period={steps}", f"FNPT/Time stepping/Filter interval={filt}",
+                f"Wavemaker/Stroke={stroke}",
+                f"Absorption/Damping zone/Length={2 * wavelength:.4f}", f"Time/End time={t_end:.3f}",
+                "Time/Snapshot interval=0", "Time/Probe interval=0.02",
+                f"Probes/Gauges=g1: {x1:.4f}; g9: {x9:.4f}", "Probes/Pressure=", "Probes/Velocity="]
+        for s_ in sets:
+            cmd += ["--set", s_]
+        print("running:", " ".join(cmd), flush=True)
+        import subprocess
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        info = json.load(open(os.path.join(out, "run.json")))
+        d = probes(out)
+        b1 = harmonics(d["t"], d["g1"], omega, *window)[0]
+        b9 = harmonics(d["t"], d["g9"], omega, *window)[0]
+        # Phase of B ~ e^{-i k x}: the phase lost from x1 to x9 against k (x9 - x1).
+        dphase = np.angle(b1 / b9)
+        dphase_lin = (k * (x9 - x1)) % (2 * np.pi)
+        phase_err = (dphase - dphase_lin + np.pi) % (2 * np.pi) - np.pi
+        r = {"nodes_per_wavelength": nodes, "steps_per_period": steps, "filter_interval": filt, "cells_along_x": cells,
+             "wall_seconds": info["wall_seconds"], "wall_seconds_per_period": info["wall_seconds"] / (t_end / period),
+             "height_error_1L": 2 * abs(b1) / height_tf - 1, "height_error_9L": 2 * abs(b9) / height_tf - 1,
+             "phase_error_1L_to_9L_deg": float(np.degrees(phase_err))}
+        results["runs"][f"{nodes}_{steps}_{filt}"] = r
+        rows.append(r)
+        print(f"  {nodes} nodes/L, {steps} steps/T, filter every {filt}: {r['wall_seconds_per_period']:.3f} s per period, height "
+              f"{100 * r['height_error_1L']:+.2f} % (1 L) {100 * r['height_error_9L']:+.2f} % (9 L), phase "
+              f"{r['phase_error_1L_to_9L_deg']:+.2f} deg over 8 L", flush=True)
+    with open(os.path.join(a.out, "fnpt_results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    groups = (([r for r in rows if r["steps_per_period"] == 50 and r["filter_interval"] == 10], "o-", "tab:red",
+               "nodes per wavelength, filter every 10 steps", "nodes_per_wavelength"),
+              ([r for r in rows if r["steps_per_period"] == 50 and r["filter_interval"] == 0], "o-", "tab:blue",
+               "nodes per wavelength, no filter", "nodes_per_wavelength"),
+              (sorted([r for r in rows if r["nodes_per_wavelength"] == 16 and r["filter_interval"] == 0],
+                      key=lambda r: r["steps_per_period"]), "s--", "tab:green",
+               "steps per period (16 nodes per wavelength, no filter)", "steps_per_period"))
+    for group, style, color, what, key in groups:
+        c = [r["wall_seconds_per_period"] for r in group]
+        ax1.plot(c, [max(100 * abs(r["height_error_9L"]), 1e-3) for r in group], style, color=color, label=f"9 L, by {what}")
+        ax1.plot(c, [max(100 * abs(r["height_error_1L"]), 1e-3) for r in group], style, color=color, alpha=0.4,
+                 label=f"1 L, by {what}")
+        ax2.plot(c, [max(abs(r["phase_error_1L_to_9L_deg"]), 1e-3) for r in group], style, color=color, label=f"by {what}")
+        for r, x in zip(group, c):
+            ax1.annotate(str(r[key]), (x, max(100 * abs(r["height_error_9L"]), 1e-3)), textcoords="offset points",
+                         xytext=(3, 3), fontsize=7, color=color)
+    for ax in (ax1, ax2):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"wall seconds per wave period ({a.threads} threads)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    ax1.set_ylabel("|wave height error| against the transfer function [%]")
+    ax1.set_title("FNPT flume, kh = %.2f: wave height 1 and 9 wavelengths out" % kh, fontsize=9)
+    ax2.set_ylabel("|phase error| from 1 L to 9 L [deg]")
+    ax2.set_title("phase against linear dispersion over 8 wavelengths", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "fnpt_cost_accuracy.png"), dpi=120)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
