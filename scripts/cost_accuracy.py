@@ -37,12 +37,20 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from refdata import probes, refdata  # noqa: E402
-from validate_dambreak import A_MM, G, H_ZHOU, first_two, impact_time, run, window_mean  # noqa: E402
+from validate_dambreak import (A_MM, G, H_ZHOU, first_two, front_errors, impact_time, run,  # noqa: E402
+                               sensor_metrics, window_mean)
 from fnpt_validation import harmonics, wavenumber  # noqa: E402
 
 
 def ints(text):
     return [int(v) for v in text.split(",") if v.strip()]
+
+
+def cost_of(info):
+    """What a run cost, from its run.json."""
+    return {"status": info["status"], "wall_seconds": info["wall_seconds"],
+            "wall_seconds_per_simulated_second": info["wall_seconds_per_simulated_second"],
+            "fluid_particles": info["particles"].get("fluid"), "steps": info["steps"]}
 
 
 def main():
@@ -75,14 +83,9 @@ def main():
                     f"Time/End time={t_end:.4f}"], threads)
         d = probes(out)
         T = d["t"] * np.sqrt(G / H_ZHOU)
-        r = {"status": info["status"], "wall_seconds_per_simulated_second": info["wall_seconds_per_simulated_second"],
-             "wall_seconds": info["wall_seconds"], "fluid_particles": info["particles"]["fluid"],
-             "steps": info["steps"]}
+        r = cost_of(info)
         for probe in ("P1", "P1_adami"):
-            p = d[probe] / norm
-            r[probe] = {"impact_T": impact_time(T, p), "mean_3_5": window_mean(T, p, 3, 5)}
-            r[probe]["impact_error"] = r[probe]["impact_T"] / exp["impact_T"] - 1
-            r[probe]["mean_error"] = r[probe]["mean_3_5"] / exp["mean_3_5"] - 1
+            r[probe] = sensor_metrics(T, d[probe] / norm, exp["impact_T"], exp["mean_3_5"])
         zhou[n] = r
         results["zhou"][str(n)] = r
     finest = max(a.zhou)
@@ -94,7 +97,6 @@ def main():
 
     mm_exp = refdata("martin_moyce_1952_surge_front_a2.25in_pysph.csv")
     Te, Ze = first_two(mm_exp)
-    sel = (Te >= 2) & (Te <= 5)
     mm = {}
     for n in a.mm:
         out = os.path.join(a.work, f"mm_{n}")
@@ -102,10 +104,9 @@ def main():
                    [f"SPH/Particle spacing={A_MM / n}", "Time/Snapshot interval=0"], threads)
         d = probes(out)
         T = d["t"] * np.sqrt(2 * G / A_MM)
-        err = np.interp(Te[sel], T, d["front"] / A_MM) / Ze[sel] - 1
-        mm[n] = {"status": info["status"], "wall_seconds_per_simulated_second": info["wall_seconds_per_simulated_second"],
-                 "wall_seconds": info["wall_seconds"], "fluid_particles": info["particles"]["fluid"],
-                 "front_error_max": float(np.max(np.abs(err))), "front_error_mean": float(np.mean(err))}
+        _, err = front_errors(T, d["front"] / A_MM, Te, Ze)
+        mm[n] = cost_of(info)
+        mm[n].update({"front_error_max": float(np.max(np.abs(err))), "front_error_mean": float(np.mean(err))})
         results["martin_moyce"][str(n)] = mm[n]
 
     with open(os.path.join(a.out, "results.json"), "w") as f:
@@ -179,20 +180,15 @@ def fnpt_flume(a):
     for nodes, steps, filt in variants:
         cells = int(round(nodes / 2 * length / wavelength))
         out = os.path.join(a.work, f"fnpt_{nodes}_{steps}_{filt}")
-        cmd = [os.path.join(a.build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", "fnpt_flume_regular.prm"),
-               "--out", out, f"--threads={a.threads}"]
         sets = [f"Geometry/Length={length:.4f}", f"FNPT/Mesh/Cells along x={cells}",
                 f"FNPT/Time stepping/Steps per period={steps}", f"FNPT/Time stepping/Filter interval={filt}",
                 f"Wavemaker/Stroke={stroke}",
                 f"Absorption/Damping zone/Length={2 * wavelength:.4f}", f"Time/End time={t_end:.3f}",
                 "Time/Snapshot interval=0", "Time/Probe interval=0.02",
                 f"Probes/Gauges=g1: {x1:.4f}; g9: {x9:.4f}", "Probes/Pressure=", "Probes/Velocity="]
-        for s_ in sets:
-            cmd += ["--set", s_]
-        print("running:", " ".join(cmd), flush=True)
-        import subprocess
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        info = json.load(open(os.path.join(out, "run.json")))
+        info = run(a.build, "fnpt_flume_regular.prm", out, sets, [f"--threads={a.threads}"])
+        if info["status"] != "ok":
+            sys.exit(f"cost_accuracy.py: the FNPT run {out} stopped: {info.get('message')}")
         d = probes(out)
         b1 = harmonics(d["t"], d["g1"], omega, *window)[0]
         b9 = harmonics(d["t"], d["g9"], omega, *window)[0]

@@ -80,6 +80,21 @@ def window_mean(T, p, a, b):
     return float(np.mean(np.interp(grid, T[ok], p[ok])))
 
 
+def sensor_metrics(T, p, exp_impact, exp_mean):
+    """Impact time (first rise through 0.3) and mean over 3 <= T <= 5 of p/(rho g H), and their
+    errors against the experiment's."""
+    r = {"impact_T": impact_time(T, p), "mean_3_5": window_mean(T, p, 3, 5)}
+    r["impact_error"] = r["impact_T"] / exp_impact - 1
+    r["mean_error"] = r["mean_3_5"] / exp_mean - 1
+    return r
+
+
+def front_errors(T, Z, Te, Ze):
+    """Relative error of the surge front Z(T) at the experiment's points Te, Ze with 2 <= T <= 5."""
+    sel = (Te >= 2) & (Te <= 5)
+    return Te[sel], np.interp(Te[sel], T, Z) / Ze[sel] - 1
+
+
 def highpass_rms(T, p, a, b, width=0.2):
     """RMS over [a, b] of p minus its moving average over `width` (nondimensional time)."""
     grid = np.arange(a - width, b + width, 0.002)
@@ -117,13 +132,12 @@ def main():
         T = d["t"] * np.sqrt(2 * G / A_MM)
         Z = d["front"] / A_MM
         fronts[n] = (T, Z)
-        sel = (Te >= 2) & (Te <= 5)
-        err = np.interp(Te[sel], T, Z) / Ze[sel] - 1
+        Tsel, err = front_errors(T, Z, Te, Ze)
         results["martin_moyce"][str(n)] = {
             "status": info["status"], "wall_seconds": info.get("wall_seconds"),
             "fluid_particles": info["particles"]["fluid"],
             "front_error_max": float(np.max(np.abs(err))), "front_error_mean": float(np.mean(err)),
-            "front_error_points": [[float(t), float(e)] for t, e in zip(Te[sel], err)],
+            "front_error_points": [[float(t), float(e)] for t, e in zip(Tsel, err)],
         }
     grid = np.linspace(2, 5, 301)
     z0 = np.interp(grid, *fronts[res_mm[0]])
@@ -180,10 +194,7 @@ def main():
         r["wall_profile_mean_3_5"] = [[z, window_mean(T, d[f"wall_{1000 * z:.0f}mm"] / norm, 3, 5)]
                                       for z in profile_z]
         for probe in P1_READINGS:
-            p = d[probe] / norm
-            r[probe] = {"impact_T": impact_time(T, p), "mean_3_5": window_mean(T, p, 3, 5)}
-            r[probe]["impact_error"] = r[probe]["impact_T"] / exp_impact - 1
-            r[probe]["mean_error"] = r[probe]["mean_3_5"] / exp_mean - 1
+            r[probe] = sensor_metrics(T, d[probe] / norm, exp_impact, exp_mean)
         results["zhou"][str(n)] = r
     fig, axes = plt.subplots(3, 1, figsize=(9, 10.5), sharex=True)
     panels = ((axes[0], "P1", "P1 (point at the sensor centre, 0.160 m)", exp1, mar1),
