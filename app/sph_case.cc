@@ -76,7 +76,10 @@ void declare_sph_parameters(ParameterHandler &prm)
           "[0, 1], or auto: 1 when the continuity equation sees the shifts (Shifting in continuity, "
           "symplectic integrator, Delta > 0), 1/4 otherwise. Where it does not see them the fluid "
           "loses volume in long violent runs, the more the stronger the shifting (1/10 or less "
-          "then; docs/theory.md, Particle shifting).");
+          "then; docs/theory.md, Particle shifting). For kernels and h/dp other than Wendland "
+          "C2 at 2, the coefficient is rescaled to the same strength relative to the lattice "
+          "stiffness, so that smaller h/dp stays stable (run.json: derived/shifting_scale, "
+          "shifting_steps_beyond_limit).");
   declare(prm, "Shifting in continuity", "true", Patterns::Bool(), "-",
           "Consistent shifting: the divergence of the continuity equation sees the shift of each "
           "step as a transport velocity (after Sun et al. 2019), so that the density follows the "

@@ -84,7 +84,10 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
                     {"wall_layers", cfg.layers()},
                     {"cfl", cfg.effective_cfl()},
                     {"shifting_strength", cfg.shifting ? cfg.shifting_strength : 0.0},
-                    {"shifts_in_continuity", cfg.shifts_in_continuity()}};
+                    {"shifts_in_continuity", cfg.shifts_in_continuity()},
+                    {"shifting_scale", sim->scheme().shifting_scale()},
+                    // the Mach number above which the shift amplifies the stiffest lattice mode
+                    {"shifting_limit_mach", sim->shifting_limit_mach()}};
   run["particles"] = {{"fluid", ps.n_fluid}, {"wall", ps.n_wall}, {"total", ps.size()}};
   run["threads"] = threads;
   run["end_time"] = rs.end_time;
@@ -197,6 +200,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["particle_steps_per_second"] = wall > 0 ? double(st.particle_steps) / wall : 0.0;
   run["particle_force_evaluations_per_second"] = wall > 0 ? st.particle_force_evaluations / wall : 0.0;
   run["neighbour_rebuilds"] = st.neighbour_rebuilds;
+  run["shifting_steps_beyond_limit"] = st.shifting_beyond_limit;
   run["splash_density_floorings"] = st.splash_floorings;
   run["spilled_particles"] = st.spilled_particles;
   run["spilled_mass"] = st.spilled_mass;

@@ -5,13 +5,78 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 namespace hyflume::sph {
 
+namespace {
+
+/// The shifting operator of ShiftingTerm linearised on a square lattice of spacing dp. With
+/// grad C_i = sum_j c(r_ij) r_ij, c = (1 + 0.2 (W/W(dp))^4) F V_j, a displacement field xi changes
+/// it by sum_j J(r_ij) (xi_i - xi_j), J = c I + c'(r) r r^T / r; for the lattice mode
+/// xi_j = e cos(k . r_j) that is M(k) e with M(k) = sum_j J(r_j) (1 - cos(k . r_j)), a symmetric
+/// 2 x 2 matrix. The shift dr = -K grad C maps the mode's amplitude to (1 - K mu) times itself,
+/// mu an eigenvalue of M(k): it overshoots (flips the mode) where K mu > 1 and amplifies it where
+/// K mu > 2. Returns the largest mu over k in the Brillouin zone [0, pi/dp]^2 (the lattice is
+/// symmetric in +-k and in the two axes).
+template <class Kernel>
+double lattice_shifting_stiffness(const Kernel &K, double dp)
+{
+  const double inv_w_dp = 1.0 / K.W(dp), vol = dp * dp;
+  const auto c = [&](double r) {
+    const double q = K.W(r) * inv_w_dp, q2 = q * q;
+    return (1.0 + 0.2 * q2 * q2) * K.F(r) * vol;
+  };
+  struct Offset
+  {
+    double x, z, jxx, jxz, jzz;
+  };
+  std::vector<Offset> offsets;
+  const int n = static_cast<int>(std::ceil(K.radius / dp));
+  const double e = 1e-6 * dp;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -n; b <= n; ++b)
+      {
+        const double x = a * dp, z = b * dp, r = std::hypot(x, z);
+        if ((a == 0 && b == 0) || r >= K.radius) continue;
+        const double cr = c(r), dc = (c(std::min(r + e, K.radius)) - c(r - e)) / (std::min(r + e, K.radius) - r + e);
+        offsets.push_back({x, z, cr + dc * x * x / r, dc * x * z / r, cr + dc * z * z / r});
+      }
+  constexpr int modes = 32;
+  double mu_max = 0;
+  for (int p = 0; p <= modes; ++p)
+    for (int q = 0; q <= p; ++q)
+      {
+        const double kx = M_PI / dp * p / modes, kz = M_PI / dp * q / modes;
+        double mxx = 0, mxz = 0, mzz = 0;
+        for (const Offset &o : offsets)
+          {
+            const double f = 1.0 - std::cos(kx * o.x + kz * o.z);
+            mxx += f * o.jxx;
+            mxz += f * o.jxz;
+            mzz += f * o.jzz;
+          }
+        const double mean = 0.5 * (mxx + mzz), diff = 0.5 * (mxx - mzz);
+        mu_max = std::max(mu_max, mean + std::sqrt(diff * diff + mxz * mxz));
+      }
+  return mu_max;
+}
+
+} // namespace
+
 DeltaSphScheme::DeltaSphScheme(const SphConfig &config)
   : config_(config), eos_(config.rho0, config.sound_speed, config.gamma),
-    h_(config.smoothing_length()), radius_(config.support_radius())
-{}
+    h_(config.smoothing_length()), radius_(config.support_radius()),
+    shifting_stiffness_(with_kernel(config.kernel, config.smoothing_length(), [&](const auto &K) {
+      return lattice_shifting_stiffness(K, config.dp);
+    }))
+{
+  // The default's (2h)^2 mu_max over this set-up's: with the same kernel and h the same numbers,
+  // so the factor is exactly 1 and the default's shifts stay bit for bit Sun et al.'s.
+  const double h_ref = 2.0 * config.dp;
+  const double reference = h_ref * h_ref * lattice_shifting_stiffness(WendlandC2(h_ref), config.dp);
+  shifting_scale_ = reference / (h_ * h_ * shifting_stiffness_);
+}
 
 void DeltaSphScheme::equation_of_state(ParticleSet &ps) const
 {

@@ -18,6 +18,15 @@ public:
   const TaitEquationOfState &eos() const { return eos_; }
   double smoothing_length() const { return h_; }
   double support_radius() const { return radius_; }
+  /// Largest eigenvalue [1/m^2] of the linearised shifting operator, grad C_i as a function of
+  /// the particle displacements, over the modes of a square lattice of spacing dp: a shift
+  /// dr = -K grad C multiplies a lattice mode by 1 - K mu(k) per step (see the .cc file).
+  double shifting_stiffness() const { return shifting_stiffness_; }
+  /// The factor on Sun et al.'s shifting coefficient CFL Ma (2h)^2 that gives the shift of this
+  /// kernel and h/dp the strength relative to its lattice stiffness, (2h)^2 mu_max, that it has
+  /// with the Wendland C2 kernel at h/dp = 2 (the default, on which every validation runs):
+  /// exactly 1 there, 0.75 at h/dp = 1.5, 0.62 at 1.33 (docs/theory.md, Particle shifting).
+  double shifting_scale() const { return shifting_scale_; }
 
   /// p = p(rho) for fluid particles (eq. 3.30); walls keep theirs until wall_boundary().
   void equation_of_state(ParticleSet &ps) const;
@@ -50,7 +59,7 @@ public:
 private:
   SphConfig config_;
   TaitEquationOfState eos_;
-  double h_, radius_;
+  double h_, radius_, shifting_stiffness_, shifting_scale_;
 };
 
 } // namespace hyflume::sph

@@ -387,6 +387,14 @@ void Simulation::remove_spilled_fluid()
   rebuild_neighbours();
 }
 
+double Simulation::shifting_limit_mach() const
+{
+  const double h = scheme_.smoothing_length();
+  const double per_mach = config_.shifting_strength * config_.effective_cfl() * 4.0 * h * h * scheme_.shifting_scale();
+  if (!config_.shifting || per_mach <= 0) return std::numeric_limits<double>::infinity();
+  return 2.0 / (scheme_.shifting_stiffness() * per_mach);
+}
+
 void Simulation::compute_shifts(double divergence_dt)
 {
   // delta+-SPH (Sun et al. 2017): dr = -s CFL Ma (2h)^2 grad C, with Ma the Mach number of the
@@ -411,7 +419,23 @@ void Simulation::compute_shifts(double divergence_dt)
   // stands for.
   const double h = scheme_.smoothing_length();
   const double mach = std::max(max_speed_, 1e-3 * config_.sound_speed) / config_.sound_speed;
-  const double coeff = config_.shifting_strength * config_.effective_cfl() * mach * 4.0 * h * h;
+  //
+  // Stability: the shift is one explicit diffusion step of the particle positions. On a lattice
+  // it maps a displacement mode to (1 - K mu) times itself (K = coeff, mu the mode's eigenvalue
+  // of the linearised grad C, DeltaSphScheme::shifting_stiffness): it flips the stiffest mode where
+  // K mu_max > 1 and amplifies it where K mu_max > 2. K mu_max grows with the Mach number of the
+  // fastest particle and, through the kernel's aliasing on the particle scale, faster than h^2
+  // shrinks: with Sun et al.'s K it is 7.1 Ma at h/dp = 2, 9.4 Ma at 1.5, 11.5 Ma at 1.33
+  // (CFL 0.6), and the Zhou dam break at H/dp = 50 (Ma about 0.2) blew up at h/dp <= 1.6. So K
+  // carries the factor shifting_scale, which gives every kernel and h/dp the K mu_max of the
+  // default (Wendland C2, h/dp = 2, factor exactly 1); with it those runs hold, while at
+  // H/dp = 100 h/dp = 1.5 and 1.33 still blow up after the impact. A cap on K mu_max at 1 to 2
+  // for all would have changed the default and delayed its impact on the Zhou P1 sensor by
+  // 22-29 %; the steps past the limit (K mu_max > 2) are counted (docs/theory.md, "Particle
+  // shifting").
+  const double coeff = config_.shifting_strength * config_.effective_cfl() * mach * 4.0 * h * h *
+                       scheme_.shifting_scale();
+  if (coeff * scheme_.shifting_stiffness() > 2.0) ++stats_.shifting_beyond_limit;
   const double cap = config_.shifting_max * config_.dp, cap2 = cap * cap;
   const bool to_divergence = divergence_dt > 0.0;
   const double inv = to_divergence ? 1.0 / divergence_dt : 0.0;

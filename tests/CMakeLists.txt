@@ -24,7 +24,8 @@ gtest_discover_tests(sph_unit_tests_portable TEST_PREFIX "portable." DISCOVERY_T
                      PROPERTIES LABELS "portable" ENVIRONMENT "OMP_NUM_THREADS=2")
 
 # Physics checks at coarse resolution against analytic references and conservation laws.
-add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc)
+add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc
+               sph/test_shifting.cc)
 target_link_libraries(sph_physics_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
 gtest_discover_tests(sph_physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics")
 
