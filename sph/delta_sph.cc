@@ -12,7 +12,7 @@ namespace hyflume::sph {
 namespace {
 
 /// The shifting operator of ShiftingTerm linearised on a square lattice of spacing dp. With
-/// grad C_i = sum_j c(r_ij) r_ij, c = (1 + 0.2 (W/W(dp))^4) F V_j, a displacement field xi changes
+/// grad C_i = sum_j c(r_ij) r_ij, c = (1 + 0.2 (W/W(dp))^4) F V_j (ShiftingTerm::pair_weight), a displacement field xi changes
 /// it by sum_j J(r_ij) (xi_i - xi_j), J = c I + c'(r) r r^T / r; for the lattice mode
 /// xi_j = e cos(k . r_j) that is M(k) e with M(k) = sum_j J(r_j) (1 - cos(k . r_j)), a symmetric
 /// 2 x 2 matrix. The shift dr = -K grad C maps the mode's amplitude to (1 - K mu) times itself,
@@ -23,10 +23,7 @@ template <class Kernel>
 double lattice_shifting_stiffness(const Kernel &K, double dp)
 {
   const double inv_w_dp = 1.0 / K.W(dp), vol = dp * dp;
-  const auto c = [&](double r) {
-    const double q = K.W(r) * inv_w_dp, q2 = q * q;
-    return (1.0 + 0.2 * q2 * q2) * K.F(r) * vol;
-  };
+  const auto c = [&](double r) { return ShiftingTerm::pair_weight(K.W(r) * inv_w_dp) * K.F(r) * vol; };
   struct Offset
   {
     double x, z, jxx, jxz, jzz;

@@ -514,11 +514,18 @@ struct ShiftingTerm
   {
   };
   Own own(std::size_t) const { return {}; }
+  /// Sun et al.'s weight of a pair, 1 + R q^n with q = W_ij/W(dp), R = 0.2, n = 4 (also in the
+  /// lattice stability analysis of DeltaSphScheme::shifting_stiffness).
+  template <class V>
+  static V pair_weight(V q)
+  {
+    const V q2 = q * q;
+    return 1.0 + 0.2 * q2 * q2;
+  }
   template <class V>
   void pair(V *s, const Own &, const Pair<V> &p) const
   {
-    const V q = p.W * inv_w_dp, q2 = q * q;
-    const V c = (1.0 + 0.2 * q2 * q2) * p.vol * p.F;
+    const V c = pair_weight(p.W * inv_w_dp) * p.vol * p.F;
     s[0] += c * p.dx;
     s[1] += c * p.dz;
   }
