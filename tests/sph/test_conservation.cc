@@ -3,6 +3,7 @@
 #include "sph/kernels.h"
 #include "sph/neighbour_search.h"
 #include "sph/simulation.h"
+#include "small_cases.h"
 
 #include <gtest/gtest.h>
 
@@ -16,17 +17,7 @@
 using namespace hyflume::sph;
 
 namespace {
-SphConfig small_dam_break(TimeIntegrator integrator)
-{
-  SphConfig c;
-  c.dp = 0.02;
-  c.tank_length = 1.6;
-  c.tank_height = 1.0;
-  c.fluid_blocks = {{0, 0, 0.4, 0.4}};
-  c.sound_speed = 10 * std::sqrt(9.81 * 0.4);
-  c.integrator = integrator;
-  return c;
-}
+using test_cases::small_dam_break;
 /// A block of water without gravity, at zero pressure, with an initial velocity, in a square tank
 /// of side L (dp = 0.02, no shifting).
 SphConfig weightless_block(double L, Rectangle block,

@@ -4,6 +4,7 @@
 #include "sph/geometry.h"
 #include "sph/neighbour_search.h"
 #include "sph/simulation.h"
+#include "small_cases.h"
 
 #include <gtest/gtest.h>
 
@@ -132,12 +133,7 @@ TEST(Shifting, ViolentFlowRunsAtSmallSmoothingLengthRatios)
   // fluid inside a wall. The default keeps Sun et al.'s coefficient to the bit.
   for (double h_over_dp : {2.0, 1.5, 1.33})
     {
-      SphConfig c;
-      c.dp = 0.02;
-      c.tank_length = 1.6;
-      c.tank_height = 1.0;
-      c.fluid_blocks = {{0, 0, 0.4, 0.4}};
-      c.sound_speed = 10 * std::sqrt(9.81 * 0.4);
+      SphConfig c = test_cases::small_dam_break();
       c.h_over_dp = h_over_dp;
       Simulation sim(c);
       if (h_over_dp == 2.0)
