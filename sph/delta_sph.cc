@@ -111,11 +111,11 @@ void sum_over_list([[maybe_unused]] const ParticleSet &ps, [[maybe_unused]] cons
   for (std::uint32_t k = 0; k < cnt; k += 8)
     {
       const std::uint32_t live = std::min<std::uint32_t>(8, cnt - k);
-      __m512d r[8];
+      std::uint32_t idx[8];
 #pragma GCC unroll 8
-      for (std::uint32_t l = 0; l < 8; ++l)
-        r[l] = _mm512_load_pd(rec + NeighbourRecords::width * nb[k + (l < live ? l : 0)]);
-      detail::transpose8x8(r);
+      for (std::uint32_t l = 0; l < 8; ++l) idx[l] = nb[k + (l < live ? l : 0)];
+      __m512d r[8];
+      detail::load_transposed(rec, idx, r);
       const lanes::vec dx = px - r[0], dz = pz - r[1], r2 = dx * dx + dz * dz;
       const __mmask8 inside = _mm512_cmp_pd_mask(r2, r2max, _CMP_LT_OQ) & static_cast<__mmask8>((1u << live) - 1u);
       lanes::vec F, W; // only W is needed

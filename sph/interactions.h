@@ -134,27 +134,42 @@ struct PairBlock
 
 namespace detail {
 #if defined(__AVX512F__)
-/// In-register transpose of 8 rows of 8 doubles (row l becomes lane l of every output).
-inline void transpose8x8(__m512d r[8])
+/// Loads the 8 records rec[j[0..7]] (8 doubles each) transposed: lane l of r[f] is field f of
+/// record j[l]. The first step of the transpose is done by the loads: each register is built from
+/// the halves of two records (a 256-bit load and a 256-bit insert), so that only a 4 x 4 transpose
+/// within the 256-bit halves is left: in-lane unpacks, then single-source 128-bit block shuffles
+/// and blends, where a full 8 x 8 transpose of 8 line loads takes 24 two-source shuffles. Measured
+/// 0.53 against 0.74 ns per record in a throughput-bound micro-benchmark on this machine (AMD
+/// Zen 5; docs/performance.md). The masked forms with all lanes set compile to the plain
+/// instructions; they avoid GCC 12's false -Wmaybe-uninitialized on the unmasked intrinsics.
+inline void load_transposed(const double *rec, const std::uint32_t *j, __m512d r[8])
 {
-  const __m512d t0 = _mm512_shuffle_pd(r[0], r[1], 0x00), t1 = _mm512_shuffle_pd(r[0], r[1], 0xFF);
-  const __m512d t2 = _mm512_shuffle_pd(r[2], r[3], 0x00), t3 = _mm512_shuffle_pd(r[2], r[3], 0xFF);
-  const __m512d t4 = _mm512_shuffle_pd(r[4], r[5], 0x00), t5 = _mm512_shuffle_pd(r[4], r[5], 0xFF);
-  const __m512d t6 = _mm512_shuffle_pd(r[6], r[7], 0x00), t7 = _mm512_shuffle_pd(r[6], r[7], 0xFF);
-  const __m512i i0 = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), i1 = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  const __m512d u0 = _mm512_permutex2var_pd(t0, i0, t2), u1 = _mm512_permutex2var_pd(t1, i0, t3);
-  const __m512d u2 = _mm512_permutex2var_pd(t0, i1, t2), u3 = _mm512_permutex2var_pd(t1, i1, t3);
-  const __m512d u4 = _mm512_permutex2var_pd(t4, i0, t6), u5 = _mm512_permutex2var_pd(t5, i0, t7);
-  const __m512d u6 = _mm512_permutex2var_pd(t4, i1, t6), u7 = _mm512_permutex2var_pd(t5, i1, t7);
-  const __m512i k0 = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), k1 = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-  r[0] = _mm512_permutex2var_pd(u0, k0, u4);
-  r[1] = _mm512_permutex2var_pd(u1, k0, u5);
-  r[2] = _mm512_permutex2var_pd(u2, k0, u6);
-  r[3] = _mm512_permutex2var_pd(u3, k0, u7);
-  r[4] = _mm512_permutex2var_pd(u0, k1, u4);
-  r[5] = _mm512_permutex2var_pd(u1, k1, u5);
-  r[6] = _mm512_permutex2var_pd(u2, k1, u6);
-  r[7] = _mm512_permutex2var_pd(u3, k1, u7);
+  static_assert(NeighbourRecords::width == 8);
+  constexpr __mmask8 all = 0xFF;
+  __m512d lo[4], hi[4]; // lo[l]: fields 0-3 of record j[l] (low half) and of j[l + 4] (high half)
+#pragma GCC unroll 4
+  for (int l = 0; l < 4; ++l)
+    {
+      const double *a = rec + NeighbourRecords::width * j[l], *b = rec + NeighbourRecords::width * j[l + 4];
+      const __m512d a_lo = _mm512_castpd256_pd512(_mm256_load_pd(a));
+      const __m512d a_hi = _mm512_castpd256_pd512(_mm256_load_pd(a + 4));
+      lo[l] = _mm512_mask_insertf64x4(a_lo, all, a_lo, _mm256_load_pd(b), 1);
+      hi[l] = _mm512_mask_insertf64x4(a_hi, all, a_hi, _mm256_load_pd(b + 4), 1);
+    }
+  // 4 x 4 transpose in each 256-bit half: out[f] = field f of records 0-3 | of records 4-7.
+  auto transpose4 = [all](const __m512d *x, __m512d *out) {
+    const __m512d s0 = _mm512_mask_unpacklo_pd(x[0], all, x[0], x[1]); // f0 of x0 x1, f2 of x0 x1
+    const __m512d s1 = _mm512_mask_unpackhi_pd(x[0], all, x[0], x[1]); // f1, f3
+    const __m512d s2 = _mm512_mask_unpacklo_pd(x[2], all, x[2], x[3]);
+    const __m512d s3 = _mm512_mask_unpackhi_pd(x[2], all, x[2], x[3]);
+    // 128-bit blocks: out[0] = (s0.0, s2.0, s0.2, s2.2), out[2] = (s0.1, s2.1, s0.3, s2.3).
+    out[0] = _mm512_mask_blend_pd(0xCC, s0, _mm512_mask_shuffle_f64x2(s2, all, s2, s2, 0xA0));
+    out[1] = _mm512_mask_blend_pd(0xCC, s1, _mm512_mask_shuffle_f64x2(s3, all, s3, s3, 0xA0));
+    out[2] = _mm512_mask_blend_pd(0xCC, _mm512_mask_shuffle_f64x2(s0, all, s0, s0, 0xF5), s2);
+    out[3] = _mm512_mask_blend_pd(0xCC, _mm512_mask_shuffle_f64x2(s1, all, s1, s1, 0xF5), s3);
+  };
+  transpose4(lo, r);
+  transpose4(hi, r + 4);
 }
 #endif
 } // namespace detail
@@ -369,9 +384,7 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
         for (std::size_t k = 0; k < c; k += 8)
           {
             __m512d r[8];
-#pragma GCC unroll 8
-            for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(rec + NeighbourRecords::width * bj[k + l]);
-            detail::transpose8x8(r);
+            detail::load_transposed(rec, bj + k, r);
             Pair<lanes::vec> p;
             p.dx = xi - r[0];
             p.dz = zi - r[1];

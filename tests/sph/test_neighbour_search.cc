@@ -1,5 +1,6 @@
-// The cell-linked list and Verlet list against brute force on random particle sets.
+// The cell-linked list and Verlet list against brute force on random particle sets; the records' load.
 #include "sph/neighbour_search.h"
+#include "sph/interactions.h"
 
 #include <gtest/gtest.h>
 
@@ -184,3 +185,28 @@ TEST(NeighbourSearch, CountsEscapedParticles)
   std::vector<std::uint32_t> perm;
   EXPECT_EQ(grid.sort(ps.x, ps.z, perm), 1u);
 }
+
+#if HYFLUME_NEIGHBOUR_RECORDS
+// The sweeps read 8 neighbours' records at once, transposed in registers: lane l of field f must
+// be field f of record j[l], for any 8 indices (repeated ones included, as in the padded lists).
+TEST(NeighbourRecords, LoadTransposedPutsEachRecordInItsLane)
+{
+  NeighbourRecords records;
+  const std::size_t n = 64;
+  records.resize(n);
+  double *rec = records.data();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t f = 0; f < NeighbourRecords::width; ++f) rec[NeighbourRecords::width * i + f] = 100.0 * i + f;
+  std::mt19937 gen(5);
+  std::uniform_int_distribution<std::uint32_t> pick(0, n - 1);
+  for (int trial = 0; trial < 200; ++trial)
+    {
+      std::uint32_t j[8];
+      for (auto &jl : j) jl = trial % 7 == 0 ? pick(gen) % 3 : pick(gen);
+      __m512d r[8];
+      detail::load_transposed(rec, j, r);
+      for (int f = 0; f < 8; ++f)
+        for (int l = 0; l < 8; ++l) ASSERT_EQ(r[f][l], 100.0 * j[l] + f) << "field " << f << ", lane " << l;
+    }
+}
+#endif
