@@ -371,9 +371,14 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
         });
         interactions += c;
         // Pad the list to whole vectors with the particle itself: r_ii = 0 and u_i - u_i = 0, so
-        // every term adds exact zeros there, and no loop has a scalar remainder.
+        // every term adds exact zeros there, and no loop has a scalar remainder. One store of a
+        // whole vector of copies past the count (select_within leaves 8 slots there): a loop up
+        // to the padded count, 0-7 copies, mispredicted its end for most particles (7 % of the
+        // continuity sweep in `perf`; docs/performance.md).
         const std::size_t padded = (c + vector_doubles - 1) & ~(vector_doubles - 1);
-        for (std::size_t k = c; k < padded; ++k) b.j[k] = static_cast<std::uint32_t>(i);
+        std::uint32_t *pad = b.j.data() + c;
+#pragma GCC unroll 8
+        for (std::size_t k = 0; k < vector_doubles; ++k) pad[k] = static_cast<std::uint32_t>(i);
         c = padded;
         const std::uint32_t *bj = b.j.data();
         const auto owns = std::make_tuple(terms.own(i)...);
