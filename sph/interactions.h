@@ -77,8 +77,8 @@ inline double sum(const vec &v)
 enum NeighbourField : unsigned {
   nf_velocity = 1,  ///< u, w
   nf_prho2 = 2,     ///< p/rho^2
-  nf_uv = 4,        ///< uv, wv (laminar viscous velocity)
-  nf_wv = 8,
+  nf_uv = 4,        ///< uv, wv (laminar viscous velocity; a fluid particle's is its velocity u, w,
+  nf_wv = 8,        ///< DeltaSphScheme::wall_boundary)
   nf_gx = 16,       ///< renormalised density gradient
   nf_gz = 32,
   nf_velocity_div = 64, ///< u, w of the pair taken from u_div, w_div: the velocity the divergence
@@ -395,7 +395,8 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
             p.dz = zi - r[1];
             p.r2 = p.dx * p.dx + p.dz * p.dz;
             // The record's signed volume: negative for a wall particle.
-            p.fluid = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(r[2], zero, _CMP_GT_OQ), one);
+            const __mmask8 fluid_lanes = _mm512_cmp_pd_mask(r[2], zero, _CMP_GT_OQ);
+            p.fluid = _mm512_maskz_mov_pd(fluid_lanes, one);
             p.vol = _mm512_abs_pd(r[2]);
             p.rho = r[3];
             p.u = r[4];
@@ -405,8 +406,22 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
             const __m256i jv = _mm256_loadu_si256(reinterpret_cast<const __m256i *>(bj + k));
             auto gather_rest = [&](auto field) {
               constexpr int f = decltype(field)::value;
-              if constexpr ((need & optional_fields[f]) && f != slots[0] && f != slots[1])
-                p.opt[f] = _mm512_mask_i32gather_pd(zero, 0xFF, jv, optional_source[f], 8);
+              constexpr NeighbourField nf = optional_fields[f];
+              if constexpr ((need & nf) && f != slots[0] && f != slots[1])
+                {
+                  if constexpr ((nf == nf_uv || nf == nf_wv) && (need & nf_velocity))
+                    {
+                      // A fluid neighbour's viscous velocity is its velocity, already in the
+                      // record: gather the wall lanes only, and only when there are any (most
+                      // particles have no wall neighbour; the 8-wide gather cost 5 % of the
+                      // momentum sweep).
+                      const lanes::vec own = nf == nf_uv ? p.u : p.w;
+                      const __mmask8 walls = static_cast<__mmask8>(~fluid_lanes);
+                      p.opt[f] = walls ? _mm512_mask_i32gather_pd(own, walls, jv, optional_source[f], 8) : own;
+                    }
+                  else
+                    p.opt[f] = _mm512_mask_i32gather_pd(zero, 0xFF, jv, optional_source[f], 8);
+                }
             };
             gather_rest(std::integral_constant<int, 0>{});
             gather_rest(std::integral_constant<int, 1>{});
