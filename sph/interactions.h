@@ -139,8 +139,8 @@ namespace detail {
 /// the halves of two records (a 256-bit load and a 256-bit insert), so that only a 4 x 4 transpose
 /// within the 256-bit halves is left: in-lane unpacks, then single-source 128-bit block shuffles
 /// and blends, where a full 8 x 8 transpose of 8 line loads takes 24 two-source shuffles. Measured
-/// 0.53 against 0.74 ns per record in a throughput-bound micro-benchmark on this machine (AMD
-/// Zen 5; docs/performance.md). The masked forms with all lanes set compile to the plain
+/// 0.47 against 0.70 ns per record on this machine (AMD Zen 5; build/bench/record_transpose,
+/// docs/performance.md). The masked forms with all lanes set compile to the plain
 /// instructions; they avoid GCC 12's false -Wmaybe-uninitialized on the unmasked intrinsics.
 inline void load_transposed(const double *rec, const std::uint32_t *j, __m512d r[8])
 {
