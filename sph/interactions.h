@@ -415,9 +415,9 @@ std::size_t for_each_fluid_pair(const ParticleSet &ps, SweepScratch &scratch, co
                       // record: gather the wall lanes only, and only when there are any (most
                       // particles have no wall neighbour; the 8-wide gather cost 5 % of the
                       // momentum sweep).
-                      const lanes::vec own = nf == nf_uv ? p.u : p.w;
+                      const lanes::vec velocity = nf == nf_uv ? p.u : p.w; // the neighbour's
                       const __mmask8 walls = static_cast<__mmask8>(~fluid_lanes);
-                      p.opt[f] = walls ? _mm512_mask_i32gather_pd(own, walls, jv, optional_source[f], 8) : own;
+                      p.opt[f] = walls ? _mm512_mask_i32gather_pd(velocity, walls, jv, optional_source[f], 8) : velocity;
                     }
                   else
                     p.opt[f] = _mm512_mask_i32gather_pd(zero, 0xFF, jv, optional_source[f], 8);
