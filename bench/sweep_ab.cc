@@ -12,10 +12,7 @@
 //
 //   build/bench/sweep_ab [--spacing 0.005] [--at 0.5] [--reps 40] [--threads 2] [--reach 1,2,3]
 //   (bad options: exit code 2 with CLI11's message)
-#include "sph/config.h"
-#include "sph/geometry.h"
-#include "sph/neighbour_search.h"
-#include "sph/simulation.h"
+#include "bench/frozen_zhou.h"
 
 #include <CLI/CLI.hpp>
 
@@ -36,11 +33,10 @@ namespace {
 struct Variant
 {
   int reach = 2;
-  ParticleSet ps;
-  CellGrid grid;
-  NeighbourList walls, mirror;
+  hyflume::bench::FrozenState state;
   std::vector<double> momentum, continuity, wall_update; // seconds per repetition
   std::size_t pairs = 0;
+  Variant(const Simulation &sim, const SphConfig &c, int r) : reach(r), state(sim, c, r) {}
 };
 
 double median(std::vector<double> v)
@@ -77,45 +73,24 @@ int main(int argc, char **argv)
       return app.exit(e) == 0 ? 0 : 2; // --help: 0; a bad option: 2, as hyflume
     }
   omp_set_num_threads(threads);
-  // cases/dambreak_zhou.prm: H = 0.6 m, W = 1.2 m, tank 3.22 m x 1.8 m, open top, c0 = 10 sqrt(gH).
-  SphConfig c;
-  c.dp = dp;
-  c.tank_length = 3.22;
-  c.tank_height = 1.8;
-  c.tank_closed_top = false;
-  c.fluid_blocks = {{0, 0, 1.2, 0.6}};
-  c.sound_speed = 10 * std::sqrt(9.81 * 0.6);
+  const SphConfig c = hyflume::bench::zhou_config(dp);
   Simulation sim(c);
   while (sim.time() < at) sim.step();
-  const double R = sim.scheme().support_radius(), list_radius = R * (1.0 + c.skin);
   std::printf("Zhou dam break, dp = %g m, state at t = %.3f s: %zu fluid + %zu wall particles, %d threads\n", dp,
               sim.time(), sim.particles().n_fluid, sim.particles().n_wall, threads);
 
-  std::vector<Variant> variants(reaches.size());
-  for (std::size_t k = 0; k < reaches.size(); ++k)
-    {
-      Variant &v = variants[k];
-      v.reach = reaches[k];
-      v.ps = sim.particles();
-      v.grid.setup(domain_box(c), list_radius, v.reach);
-      std::vector<std::uint32_t> perm;
-      v.grid.sort(v.ps.x, v.ps.z, perm);
-      v.ps.reorder(perm);
-      v.grid.index_sorted(v.ps.x, v.ps.z);
-      v.walls.build(v.ps, v.grid, list_radius, NeighbourList::Around::wall);
-      v.mirror.build(v.ps, v.grid, list_radius, NeighbourList::Around::wall_mirror);
-      sim.scheme().equation_of_state(v.ps);
-      sim.scheme().wall_boundary(v.ps, v.walls, v.mirror, false);
-    }
+  std::vector<Variant> variants;
+  variants.reserve(reaches.size());
+  for (const int reach : reaches) variants.emplace_back(sim, c, reach);
   // Warm-up, then the variants in turn, the order rotated every repetition.
   for (int r = -3; r < reps; ++r)
     for (std::size_t q = 0; q < variants.size(); ++q)
       {
         Variant &v = variants[(q + static_cast<std::size_t>(std::max(r, 0))) % variants.size()];
-        const double tw = seconds_of([&] { sim.scheme().wall_boundary(v.ps, v.walls, v.mirror, false); });
+        const double tw = seconds_of([&] { sim.scheme().wall_boundary(v.state.ps, v.state.walls, v.state.mirror, false); });
         std::size_t pairs = 0;
-        const double tm = seconds_of([&] { pairs += sim.scheme().density_gradient_and_momentum(v.ps, v.grid); });
-        const double tc = seconds_of([&] { pairs += sim.scheme().continuity(v.ps, v.grid); });
+        const double tm = seconds_of([&] { pairs += sim.scheme().density_gradient_and_momentum(v.state.ps, v.state.grid); });
+        const double tc = seconds_of([&] { pairs += sim.scheme().continuity(v.state.ps, v.state.grid); });
         if (r < 0) continue;
         v.wall_update.push_back(tw);
         v.momentum.push_back(tm);
