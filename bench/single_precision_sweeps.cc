@@ -12,7 +12,10 @@
 // density rate and the momentum sweep's pressure + viscous acceleration. The float momentum sweep
 // computes the same sums as the double one (density gradient, shifting, momentum with the laminar
 // term and XSPH); only the acceleration is compared. Nothing of it is used by hyflume: it measures
-// what single precision would gain before the solver is changed.
+// what single precision would gain before the solver is changed. Its float terms are hand copies
+// of those of sph/interactions.h (which take double scalars and cannot be instantiated with float
+// lanes as they are); a change to a term there must be made here too, or the comparison of the
+// rates printed at the end shows it.
 //
 //   build/bench/single_precision_sweeps [--spacing 0.005] [--at 0.5] [--reps 40] [--threads 2]
 //   (bad options: exit code 2 with CLI11's message)

@@ -12,13 +12,13 @@ namespace hyflume::sph {
 namespace {
 
 /// The shifting operator of ShiftingTerm linearised on a square lattice of spacing dp. With
-/// grad C_i = sum_j c(r_ij) r_ij, c = (1 + 0.2 (W/W(dp))^4) F V_j (ShiftingTerm::pair_weight), a displacement field xi changes
-/// it by sum_j J(r_ij) (xi_i - xi_j), J = c I + c'(r) r r^T / r; for the lattice mode
-/// xi_j = e cos(k . r_j) that is M(k) e with M(k) = sum_j J(r_j) (1 - cos(k . r_j)), a symmetric
-/// 2 x 2 matrix. The shift dr = -K grad C maps the mode's amplitude to (1 - K mu) times itself,
-/// mu an eigenvalue of M(k): it overshoots (flips the mode) where K mu > 1 and amplifies it where
-/// K mu > 2. Returns the largest mu over k in the Brillouin zone [0, pi/dp]^2 (the lattice is
-/// symmetric in +-k and in the two axes).
+/// grad C_i = sum_j c(r_ij) r_ij, c = (1 + 0.2 (W/W(dp))^4) F V_j (ShiftingTerm::pair_weight), a
+/// displacement field xi changes it by sum_j J(r_ij) (xi_i - xi_j), J = c I + c'(r) r r^T / r.
+/// For the lattice mode xi_j = e cos(k . r_j) that is M(k) e, with the symmetric 2 x 2 matrix
+/// M(k) = sum_j J(r_j) (1 - cos(k . r_j)). The shift dr = -K grad C maps the mode's amplitude to
+/// (1 - K mu) times itself, mu an eigenvalue of M(k): it overshoots (flips the mode) where
+/// K mu > 1 and amplifies it where K mu > 2. Returns the largest mu over k in the Brillouin zone
+/// [0, pi/dp]^2 (the lattice is symmetric in +-k and in the two axes).
 template <class Kernel>
 double lattice_shifting_stiffness(const Kernel &K, double dp)
 {
