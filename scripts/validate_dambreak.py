@@ -9,8 +9,12 @@ Runs (with the hyflume program of BUILD_DIR):
 and writes the figures and results.json into docs/validation/dambreak/ (its README.md is written
 by hand from them).
 
-usage: validate_dambreak.py [--build build] [--work docs/validation/work] [--quick]
+usage: validate_dambreak.py [--build build] [--work docs/validation/work] [--quick] [--ensemble N]
   --quick: coarser runs (a/dp = 25/50, H/dp = 25/50) to try the pipeline in a few minutes.
+  --ensemble N: also run the Zhou dam break N more times at each resolution with c0 changed by
+      k parts in 1e9 (k = 1..N), far below anything physical, and report how many runs lived
+      through the impact and the spread of the P1 numbers over them (results.json ->
+      zhou_ensemble). The impact is chaotic, so one run's numbers are one draw from that spread.
 """
 import argparse
 import json
@@ -105,12 +109,75 @@ def highpass_rms(T, p, a, b, width=0.2):
     return float(np.sqrt(np.mean((q[s] - smooth[s]) ** 2))), grid, q - smooth
 
 
+def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
+    """The Zhou dam break again with c0 changed by k parts in 1e9, k = 1..a.ensemble, at each
+    resolution: which runs live through the impact, and the spread of the P1 readings' numbers
+    over the runs (the unperturbed run of `zhou` included as k = 0). Plots the finest
+    resolution's runs around the arrival (zhou_ensemble.png)."""
+    factor = float(case_entry("dambreak_zhou.prm", "Sound speed factor"))
+    norm = 1000 * G * H_ZHOU
+    out_all = {"relative_c0_change_per_k": 1e-9}
+    curves = {}
+    for n in resolutions:
+        curves[n] = [zruns[n]]
+        runs = [{"k": 0, "status": zhou[str(n)]["status"],
+                 "shifting_steps_beyond_limit": zhou[str(n)]["shifting_steps_beyond_limit"],
+                 **{probe: zhou[str(n)][probe] for probe in P1_READINGS}}]
+        for k in range(1, a.ensemble + 1):
+            out = os.path.join(a.work, f"zhou_{n}_c0_{k}")
+            info = run(a.build, "dambreak_zhou.prm", out,
+                       [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0",
+                        f"SPH/Sound speed factor={factor * (1 + k * 1e-9):.12f}"])
+            r = {"k": k, "status": info["status"], "message": info["message"],
+                 "simulated_time": info.get("simulated_time"),
+                 "shifting_steps_beyond_limit": info.get("shifting_steps_beyond_limit")}
+            if info["status"] == "ok":
+                d = probes(out)
+                T = d["t"] * np.sqrt(G / H_ZHOU)
+                for probe in P1_READINGS:
+                    r[probe] = sensor_metrics(T, d[probe] / norm, exp_impact, exp_mean)
+                curves[n].append((T, d))
+            runs.append(r)
+        lived = [r for r in runs if r["status"] == "ok"]
+        summary = {"runs": runs, "ran_through": len(lived), "of": len(runs)}
+        for probe in P1_READINGS:
+            for key in ("impact_error", "mean_error"):
+                v = [r[probe][key] for r in lived if np.isfinite(r[probe][key])]
+                summary[f"{probe}_{key}_range"] = [min(v), max(v)] if v else None
+                summary[f"{probe}_{key}_mean"] = float(np.mean(v)) if v else None
+        out_all[str(n)] = summary
+    n = resolutions[-1]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    for ax, name, title in ((axes[0], "P1", "P1 at the sensor centre (0.160 m), the issue's reading"),
+                            (axes[1], "P1_adami", "P1 on the lowered sensor of Adami et al. 2012")):
+        k = list(exp1)
+        ax.plot(exp1[k[0]], exp1[k[1]], "k.", ms=4, label="experiment (Buchner 2002)")
+        for i, (T, d) in enumerate(curves[n]):
+            ax.plot(T, d[name] / norm, lw=0.6, alpha=0.8,
+                    label=f"hyflume, H/dp = {n}, {len(curves[n])} runs, c0 changed by 0-{a.ensemble} parts in 1e9"
+                    if i == 0 else None)
+        ax.axhline(0.3, color="tab:red", lw=0.8, ls="--", label=r"impact threshold 0.3 $\rho g H$")
+        ax.axvline(exp_impact, color="k", lw=0.6, ls=":")
+        ax.set_ylim(-0.5, 1.6)
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel(rf"$p/(\rho g H)$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper left")
+    axes[1].set_xlim(2.3, 5.2)
+    axes[1].set_xlabel(r"$T = t\sqrt{g/H}$")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "zhou_ensemble.png"), dpi=120)
+    plt.close(fig)
+    return out_all
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--work", default=os.path.join(ROOT, "docs", "validation", "work"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "validation", "dambreak"))
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--ensemble", type=int, default=0, metavar="N")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
@@ -190,6 +257,7 @@ def main():
         zruns[n] = (T, d)
         r = {"status": info["status"], "wall_seconds": info.get("wall_seconds"),
              "fluid_particles": info["particles"]["fluid"], "steps": info.get("steps"),
+             "shifting_steps_beyond_limit": info.get("shifting_steps_beyond_limit"),
              "spilled_particles": info.get("spilled_particles"), "spilled_mass": info.get("spilled_mass")}
         r["wall_profile_mean_3_5"] = [[z, window_mean(T, d[f"wall_{1000 * z:.0f}mm"] / norm, 3, 5)]
                                       for z in profile_z]
@@ -239,6 +307,9 @@ def main():
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "zhou_wall_profile.png"), dpi=120)
     plt.close(fig)
+
+    if a.ensemble > 0:
+        results["zhou_ensemble"] = zhou_ensemble(a, res_zh, results["zhou"], zruns, exp1, exp_impact, exp_mean)
 
     # --- Pressure noise: delta-SPH against plain WCSPH -------------------------------------------
     n = res_zh[0]
