@@ -41,6 +41,9 @@ H_ZHOU = 0.6
 # definition), the 90 mm transducer face centred there, and the lowered numerical sensor of
 # Adami et al. (2012).
 P1_READINGS = ("P1", "P1_face", "P1_adami")
+# The arrival of the stream at the right wall, T = t sqrt(g/H): the experiment's P1 rises through
+# 0.3 rho g H at T = 2.573.
+ARRIVAL_T = (2.4, 2.7)
 
 
 def first_two(columns):
@@ -56,6 +59,9 @@ def run(build, case, out, sets, extra=()):
         cmd += ["--set", s]
     cmd += list(extra)
     t0 = time.time()
+    # A run that dies before writing run.json must not leave an earlier run's to be read.
+    if os.path.exists(os.path.join(out, "run.json")):
+        os.remove(os.path.join(out, "run.json"))
     print("running:", " ".join(cmd), flush=True)
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     info = run_info(out)
@@ -112,23 +118,24 @@ def highpass_rms(T, p, a, b, width=0.2):
 def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
     """The Zhou dam break again with c0 changed by k parts in 1e9, k = 1..a.ensemble, at each
     resolution: which runs live through the impact, and the spread of the P1 readings' numbers
-    over the runs (the unperturbed run of `zhou` included as k = 0). Plots the finest
+    over the runs (the unperturbed run of `zhou` included as k = 0), with the largest reading at
+    the arrival (ARRIVAL_T) that decides whether the impact is caught there. Plots the finest
     resolution's runs around the arrival (zhou_ensemble.png)."""
     factor = float(case_entry("dambreak_zhou.prm", "Sound speed factor"))
     norm = 1000 * G * H_ZHOU
     out_all = {"relative_c0_change_per_k": 1e-9}
     curves = {}
     for n in resolutions:
-        curves[n] = [zruns[n]]
+        curves[n] = {0: zruns[n]}
         runs = [{"k": 0, "status": zhou[str(n)]["status"],
                  "shifting_steps_beyond_limit": zhou[str(n)]["shifting_steps_beyond_limit"],
-                 **{probe: zhou[str(n)][probe] for probe in P1_READINGS}}]
+                 **{probe: dict(zhou[str(n)][probe]) for probe in P1_READINGS}}]
         for k in range(1, a.ensemble + 1):
             out = os.path.join(a.work, f"zhou_{n}_c0_{k}")
             info = run(a.build, "dambreak_zhou.prm", out,
                        [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0",
                         f"SPH/Sound speed factor={factor * (1 + k * 1e-9):.12f}"])
-            r = {"k": k, "status": info["status"], "message": info["message"],
+            r = {"k": k, "status": info["status"], "message": info.get("message", ""),
                  "simulated_time": info.get("simulated_time"),
                  "shifting_steps_beyond_limit": info.get("shifting_steps_beyond_limit")}
             if info["status"] == "ok":
@@ -136,11 +143,23 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
                 T = d["t"] * np.sqrt(G / H_ZHOU)
                 for probe in P1_READINGS:
                     r[probe] = sensor_metrics(T, d[probe] / norm, exp_impact, exp_mean)
-                curves[n].append((T, d))
+                curves[n][k] = (T, d)
             runs.append(r)
+        for r in runs:
+            if r["status"] != "ok":
+                continue
+            T, d = curves[n][r["k"]]
+            sel = (T >= ARRIVAL_T[0]) & (T <= ARRIVAL_T[1])
+            for probe in P1_READINGS:
+                r[probe]["arrival_max"] = float(np.nanmax(d[probe][sel] / norm))
         lived = [r for r in runs if r["status"] == "ok"]
-        summary = {"runs": runs, "ran_through": len(lived), "of": len(runs)}
+        summary = {"runs": runs, "ran_through": len(lived), "of": len(runs), "arrival_window_T": list(ARRIVAL_T)}
         for probe in P1_READINGS:
+            errors = [r[probe]["impact_error"] for r in lived]
+            summary[f"{probe}_impact_within_5_percent"] = sum(1 for e in errors if abs(e) <= 0.05)
+            summary[f"{probe}_impact_never_crossed"] = sum(1 for e in errors if not np.isfinite(e))
+            v = [r[probe]["arrival_max"] for r in lived]
+            summary[f"{probe}_arrival_max_range"] = [min(v), max(v)] if v else None
             for key in ("impact_error", "mean_error"):
                 v = [r[probe][key] for r in lived if np.isfinite(r[probe][key])]
                 summary[f"{probe}_{key}_range"] = [min(v), max(v)] if v else None
@@ -152,13 +171,14 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
                             (axes[1], "P1_adami", "P1 on the lowered sensor of Adami et al. 2012")):
         k = list(exp1)
         ax.plot(exp1[k[0]], exp1[k[1]], "k.", ms=4, label="experiment (Buchner 2002)")
-        for i, (T, d) in enumerate(curves[n]):
+        for i, (T, d) in enumerate(curves[n][r["k"]] for r in out_all[str(n)]["runs"]
+                                   if r["status"] == "ok"):
             ax.plot(T, d[name] / norm, lw=0.6, alpha=0.8,
                     label=f"hyflume, H/dp = {n}, {len(curves[n])} runs, c0 changed by 0-{a.ensemble} parts in 1e9"
                     if i == 0 else None)
         ax.axhline(0.3, color="tab:red", lw=0.8, ls="--", label=r"impact threshold 0.3 $\rho g H$")
         ax.axvline(exp_impact, color="k", lw=0.6, ls=":")
-        ax.set_ylim(-0.5, 1.6)
+        ax.set_ylim(-0.5, 2.6 if name == "P1" else 1.6)
         ax.set_title(title, fontsize=9)
         ax.set_ylabel(rf"$p/(\rho g H)$")
         ax.grid(alpha=0.3)

@@ -40,6 +40,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 G = 9.81
 WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
+# SPHERIC 10 is run this many times, with c0 changed by 0, 1, ... parts in 1e9: its impact
+# peaks are chaotic, and the mean over the runs is the figure judged.
+SPHERIC10_RUNS = 8
 
 # name -> (case file, --set overrides). The same list is what was run for the committed numbers.
 OMEGA1 = float(np.sqrt(G * np.pi / 2 * np.tanh(np.pi / 2)))  # 2 m tank, 1 m deep
@@ -83,7 +86,7 @@ RUNS = {
     # physical, for the spread of the (chaotic) impact peaks
     **{f"spheric10_r{k}": ("sloshing_spheric10",
                            [f"SPH/Sound speed={float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}"])
-       for k in (1, 2, 3)},
+       for k in range(1, SPHERIC10_RUNS)},
     "resonant": ("sloshing_resonant", []),
     "random": ("sloshing_random", []),
 }
@@ -433,14 +436,14 @@ def spheric10(build, threads):
         for q, v in zip(peaks, pk):
             q[f"p_sph_avg_{1000 * win:.0f}ms"] = v
     # The peaks are chaotic: runs whose c0 differs by a few parts in 1e9 give other peaks. Their
-    # spread over four such runs, this one included:
+    # spread over eight such runs, this one included:
     def impact_time_errors(p):
         return [largest_near(p, q["t_exp"])[0] / q["t_exp"] - 1 for q in peaks]
 
     ensemble = {"spheric10": float(np.mean(averaged_peaks(p, 0.005)))}
     ensemble_times = {"spheric10": impact_time_errors(p)}
     largest = max(averaged_peaks(p, 0.005))  # the largest single (5 ms averaged) peak of the runs
-    for k in (1, 2, 3):
+    for k in range(1, SPHERIC10_RUNS):
         pk = probes(run(build, f"spheric10_r{k}", threads))
         ensemble[f"spheric10_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
         ensemble_times[f"spheric10_r{k}"] = impact_time_errors(pk)
@@ -448,7 +451,7 @@ def spheric10(build, threads):
     worst_time = max(abs(e) for errs in ensemble_times.values() for e in errs)
     vals = np.array(list(ensemble.values()))
     em = float(vals.mean())
-    rows.append(("mean of the four peaks (5 ms average), over four runs with c0 perturbed by 0-3e-9",
+    rows.append((f"mean of the four peaks (5 ms average), over {len(vals)} runs with c0 perturbed by 0-{len(vals) - 1}e-9",
                  f"{em:.0f} Pa ({100 * (em / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in vals)} Pa "
                  f"({100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} %)",
                  f"{me:.0f} Pa", "within 30 %", "yes" if abs(em / me - 1) < 0.3 else "**no**"))
@@ -473,16 +476,17 @@ def spheric10(build, threads):
                  "code version (5 ms average): +120 % before stop 12 (one thread), +259 % "
                  "at stop 13 with the splash floor off and +298 % with it on (two threads), +93 % at stop 14 "
                  "(the divergence at walls with the wall's own velocity and shifting at 1/4 strength, "
-                 "docs/theory.md), +38 % at stop 15 (consistent shifting at full strength). Four runs whose "
-                 "c0 differs by 0, 1, 2 and 3 parts in 1e9, far below anything physical, give "
+                 "docs/theory.md), +38 % at stop 15 (consistent shifting at full strength). "
+                 f"{len(vals)} runs whose c0 differs by 0 to {len(vals) - 1} parts in 1e9, far below anything physical, give "
                  f"{100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} % (mean "
                  f"{100 * (vals.mean() / me - 1):+.0f} %; their impact times all within {100 * worst_time:.1f} %): "
                  f"one run's figure is a draw from that spread, the mean over the runs the fairer measure (median "
                  f"{100 * (np.median(vals) / me - 1):+.0f} %; the largest single peak {largest:.0f} Pa). At stop 20 "
-                 "the same four runs gave +38 to +78 % (mean +52 %). Stop 21 caps the shift at its stability "
+                 "the first four runs gave +38 to +78 % (mean +52 %). Stop 21 caps the shift at its stability "
                  "limit (docs/theory.md, Particle shifting), which acts only in the steps where splash passes "
                  "Ma = 0.28 (6.3 m/s here), and the runs then diverge from those of stop 20 as any perturbed "
-                 "runs do: the spread of the peaks, not the cap, sets the figure. A floor for all "
+                 "runs do: the spread of the peaks, not the cap, sets the figure (stop 21, four runs: +35 to "
+                 "+429 %, mean +152 %; stop 22 added four more). A floor for all "
                  "splash with lambda < 0.1 gave +961 %, so only collapsing splash (lambda < 0.001) is "
                  "floored (docs/theory.md, Splash). Single-phase weakly compressible SPH "
                  "has no air cushion and its impact rings acoustically at c0 = 22.3 m/s (negative spikes to "
