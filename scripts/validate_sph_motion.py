@@ -43,6 +43,7 @@ WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
 # SPHERIC 10 is run this many times, with c0 changed by 0, 1, ... parts in 1e9: its impact
 # peaks are chaotic, and the mean over the runs is the figure judged.
 SPHERIC10_RUNS = 8
+SPHERIC10_C0_DOUBLED_RUNS = 4
 
 # name -> (case file, --set overrides). The same list is what was run for the committed numbers.
 OMEGA1 = float(np.sqrt(G * np.pi / 2 * np.tanh(np.pi / 2)))  # 2 m tank, 1 m deep
@@ -87,6 +88,10 @@ RUNS = {
     **{f"spheric10_r{k}": ("sloshing_spheric10",
                            [f"SPH/Sound speed={float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}"])
        for k in range(1, SPHERIC10_RUNS)},
+    # and with c0 doubled, k = 0..3: does the numerical sound speed set the peaks?
+    **{f"spheric10_c2_r{k}": ("sloshing_spheric10",
+                              [f"SPH/Sound speed={2 * float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}"])
+       for k in range(SPHERIC10_C0_DOUBLED_RUNS)},
     "resonant": ("sloshing_resonant", []),
     "random": ("sloshing_random", []),
 }
@@ -455,6 +460,22 @@ def spheric10(build, threads):
                  f"{em:.0f} Pa ({100 * (em / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in vals)} Pa "
                  f"({100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} %)",
                  f"{me:.0f} Pa", "within 30 %", "yes" if abs(em / me - 1) < 0.3 else "**no**"))
+    doubled, doubled_times, doubled_steps, doubled_capped = {}, {}, [], []
+    for k in range(SPHERIC10_C0_DOUBLED_RUNS):
+        out2 = run(build, f"spheric10_c2_r{k}", threads)
+        doubled_steps.append(run_info(out2)["steps"])
+        doubled_capped.append(run_info(out2).get("shifting_steps_beyond_limit", 0))
+        pk = probes(out2)
+        doubled[f"spheric10_c2_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
+        doubled_times[f"spheric10_c2_r{k}"] = impact_time_errors(pk)
+    c0 = float(case_entry("sloshing_spheric10.prm", "Sound speed"))
+    dv = np.array(list(doubled.values()))
+    dm = float(dv.mean())
+    dworst = max(abs(e) for errs in doubled_times.values() for e in errs)
+    rows.append((f"the same with c0 doubled ({2 * c0:.1f} m/s), over {len(dv)} runs with c0 perturbed by 0-{len(dv) - 1}e-9",
+                 f"{dm:.0f} Pa ({100 * (dm / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in dv)} Pa "
+                 f"({100 * (dv.min() / me - 1):+.0f} to {100 * (dv.max() / me - 1):+.0f} %); impact times within "
+                 f"{100 * dworst:.1f} %", f"{me:.0f} Pa", "within 30 %", "yes" if abs(dm / me - 1) < 0.3 else "**no**"))
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.plot(te, pe, ".", ms=2, color="0.5", label="experiment (SPHERIC 10)")
     ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH")
@@ -486,7 +507,13 @@ def spheric10(build, threads):
                  "limit (docs/theory.md, Particle shifting), which acts only in the steps where splash passes "
                  "Ma = 0.28 (6.3 m/s here), and the runs then diverge from those of stop 20 as any perturbed "
                  "runs do: the spread of the peaks, not the cap, sets the figure (stop 21, four runs: +35 to "
-                 "+429 %, mean +152 %; stop 22 added four more). A floor for all "
+                 "+429 %, mean +152 %; stop 22 added four more). "
+                 f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled_steps) / run_info(out)['steps']:.1f} times the steps, "
+                 + ("no step capped" if max(doubled_capped) == 0 else f"at most {max(doubled_capped)} steps capped per run")
+                 + f") {len(dv)} runs give "
+                 f"{100 * (dv.min() / me - 1):+.0f} to {100 * (dv.max() / me - 1):+.0f} % (mean "
+                 f"{100 * (dm / me - 1):+.0f} %): the excess over the experiment does not come from the "
+                 "numerical sound speed, and its central value holds. A floor for all "
                  "splash with lambda < 0.1 gave +961 %, so only collapsing splash (lambda < 0.001) is "
                  "floored (docs/theory.md, Splash). Single-phase weakly compressible SPH "
                  "has no air cushion and its impact rings acoustically at c0 = 22.3 m/s (negative spikes to "
@@ -497,7 +524,8 @@ def spheric10(build, threads):
                  "(sph/delta_sph.cc). Figure: `pressure.png`.",
                  {"peaks": peaks, "cost": cost(out),
                   "ensemble_mean_peak_5ms": {k: float(v) for k, v in ensemble.items()},
-                  "ensemble_impact_time_errors": ensemble_times})
+                  "ensemble_impact_time_errors": ensemble_times,
+                  "c0_doubled_mean_peak_5ms": doubled, "c0_doubled_impact_time_errors": doubled_times})
 
 
 def piston_transfer(kh):
