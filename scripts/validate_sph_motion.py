@@ -42,7 +42,7 @@ G = 9.81
 WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
 # SPHERIC 10 is run this many times, with c0 changed by 0, 1, ... parts in 1e9: its impact
 # peaks are chaotic, and the mean over the runs is the figure judged.
-SPHERIC10_RUNS = 8
+SPHERIC10_RUNS = 12
 SPHERIC10_C0_DOUBLED_RUNS = 4
 
 # name -> (case file, --set overrides). The same list is what was run for the committed numbers.
@@ -441,7 +441,7 @@ def spheric10(build, threads):
         for q, v in zip(peaks, pk):
             q[f"p_sph_avg_{1000 * win:.0f}ms"] = v
     # The peaks are chaotic: runs whose c0 differs by a few parts in 1e9 give other peaks. Their
-    # spread over eight such runs, this one included:
+    # spread over SPHERIC10_RUNS such runs, this one included:
     def impact_time_errors(p):
         return [largest_near(p, q["t_exp"])[0] / q["t_exp"] - 1 for q in peaks]
 
@@ -453,7 +453,9 @@ def spheric10(build, threads):
         ensemble[f"spheric10_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
         ensemble_times[f"spheric10_r{k}"] = impact_time_errors(pk)
         largest = max(largest, max(averaged_peaks(pk, 0.005)))
-    worst_time = max(abs(e) for errs in ensemble_times.values() for e in errs)
+    all_times = [e for errs in ensemble_times.values() for e in errs]
+    worst_time = max(all_times, key=abs)
+    times_ok = sum(1 for e in all_times if abs(e) < 0.05)
     vals = np.array(list(ensemble.values()))
     em = float(vals.mean())
     rows.append((f"mean of the four peaks (5 ms average), over {len(vals)} runs with c0 perturbed by 0-{len(vals) - 1}e-9",
@@ -500,14 +502,21 @@ def spheric10(build, threads):
                  "docs/theory.md), +38 % at stop 15 (consistent shifting at full strength). "
                  f"{len(vals)} runs whose c0 differs by 0 to {len(vals) - 1} parts in 1e9, far below anything physical, give "
                  f"{100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} % (mean "
-                 f"{100 * (vals.mean() / me - 1):+.0f} %; their impact times all within {100 * worst_time:.1f} %): "
+                 f"{100 * (vals.mean() / me - 1):+.0f} %; {times_ok} of their {len(all_times)} impact times within 5 %, the worst "
+                 f"{100 * worst_time:+.1f} %): "
                  f"one run's figure is a draw from that spread, the mean over the runs the fairer measure (median "
                  f"{100 * (np.median(vals) / me - 1):+.0f} %; the largest single peak {largest:.0f} Pa). At stop 20 "
                  "the first four runs gave +38 to +78 % (mean +52 %). Stop 21 caps the shift at its stability "
                  "limit (docs/theory.md, Particle shifting), which acts only in the steps where splash passes "
                  "Ma = 0.28 (6.3 m/s here), and the runs then diverge from those of stop 20 as any perturbed "
                  "runs do: the spread of the peaks, not the cap, sets the figure (stop 21, four runs: +35 to "
-                 "+429 %, mean +152 %; stop 22 added four more). "
+                 "+429 %, mean +152 %; stop 22 added eight more). "
+                 "A run's impact time is that of its largest reading within 0.4 s of the experiment's peak, so a "
+                 "spike elsewhere in that window takes the impact's place: at stop 22, in run r10 a splash hit the "
+                 "dry sensor at 3.77 s and read 62 kPa (16 kPa over 5 ms), 0.27 s before the second impact, which "
+                 "itself came at 4.039 s (-0.7 %). Such spikes are a limit of the point probe: it extrapolates the "
+                 "pressure of whatever fluid lies within the kernel support, however little (a threshold on the "
+                 "wetted fraction of the support, as some codes use for their probes, is not implemented). "
                  f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled_steps) / run_info(out)['steps']:.1f} times the steps, "
                  + ("no step capped" if max(doubled_capped) == 0 else f"at most {max(doubled_capped)} steps capped per run")
                  + f") {len(dv)} runs give "
