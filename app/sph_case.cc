@@ -120,6 +120,12 @@ void declare_sph_parameters(ParameterHandler &prm)
           "m", "Wall pressure probes separated by ';': 'name: x, z' samples the point, 'name: x0, z0, x1, z1' "
           "averages over a sensor face (segment). The pressure is the kernel-weighted pressure of the fluid "
           "next to the point, extrapolated to it as for a wall particle [Pa].");
+  declare(prm, "Pressure wet fraction", "0", Patterns::Double(0, 1), "-",
+          "A pressure probe (and each point of a force segment) reads 0, dry, unless the fluid fills at "
+          "least this fraction of the kernel support's half on the fluid side (sum V_j W = fraction/2; "
+          "1/2 on a flat wall wetted well above the support). 0: the probe reads whatever fluid lies "
+          "within the support, however little, so that a single splash particle on a dry sensor reads "
+          "its own pressure (the default; the validation reports use it).");
   declare(prm, "Gauges", "",
           Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
           "Water-level gauges 'name: x' separated by ';': free-surface elevation z at x [m].");
@@ -311,6 +317,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
              "unique probe names other than t, mass and the energy columns");
     c.probes.push_back(p);
   };
+  c.probe_wet_fraction = prm.get_double("Pressure wet fraction");
   for (const std::string &item : split(prm.get("Pressure"), ';'))
     {
       const auto colon = item.find(':');

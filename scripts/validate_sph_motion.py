@@ -44,6 +44,9 @@ WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
 # peaks are chaotic, and the mean over the runs is the figure judged.
 SPHERIC10_RUNS = 12
 SPHERIC10_C0_DOUBLED_RUNS = 4
+# and read by probes that take a point as dry unless the fluid fills half of the kernel support's
+# fluid side (Probes/Pressure wet fraction = 0.5), k = 0..5
+SPHERIC10_WET_RUNS = 6
 
 # name -> (case file, --set overrides). The same list is what was run for the committed numbers.
 OMEGA1 = float(np.sqrt(G * np.pi / 2 * np.tanh(np.pi / 2)))  # 2 m tank, 1 m deep
@@ -92,6 +95,10 @@ RUNS = {
     **{f"spheric10_c2_r{k}": ("sloshing_spheric10",
                               [f"SPH/Sound speed={2 * float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}"])
        for k in range(SPHERIC10_C0_DOUBLED_RUNS)},
+    **{f"spheric10_wet_r{k}": ("sloshing_spheric10",
+                               [f"SPH/Sound speed={float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}",
+                                "Probes/Pressure wet fraction=0.5"])
+       for k in range(SPHERIC10_WET_RUNS)},
     "resonant": ("sloshing_resonant", []),
     "random": ("sloshing_random", []),
 }
@@ -462,22 +469,34 @@ def spheric10(build, threads):
                  f"{em:.0f} Pa ({100 * (em / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in vals)} Pa "
                  f"({100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} %)",
                  f"{me:.0f} Pa", "within 30 %", "yes" if abs(em / me - 1) < 0.3 else "**no**"))
-    doubled, doubled_times, doubled_steps, doubled_capped = {}, {}, [], []
-    for k in range(SPHERIC10_C0_DOUBLED_RUNS):
-        out2 = run(build, f"spheric10_c2_r{k}", threads)
-        doubled_steps.append(run_info(out2)["steps"])
-        doubled_capped.append(run_info(out2).get("shifting_steps_beyond_limit", 0))
-        pk = probes(out2)
-        doubled[f"spheric10_c2_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
-        doubled_times[f"spheric10_c2_r{k}"] = impact_time_errors(pk)
+    def variant_ensemble(prefix, count, label):
+        """The runs prefix_r0..count-1: each one's mean of the four peaks (5 ms average), its impact
+        time errors, steps and capped steps, and the table row of their mean."""
+        e = {"means": {}, "times": {}, "steps": [], "capped": []}
+        for k in range(count):
+            o = run(build, f"{prefix}_r{k}", threads)
+            e["steps"].append(run_info(o)["steps"])
+            e["capped"].append(run_info(o).get("shifting_steps_beyond_limit", 0))
+            pk = probes(o)
+            e["means"][f"{prefix}_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
+            e["times"][f"{prefix}_r{k}"] = impact_time_errors(pk)
+        v = np.array(list(e["means"].values()))
+        e["values"], e["mean"] = v, float(v.mean())
+        e["worst_time"] = max((t for errs in e["times"].values() for t in errs), key=abs)
+        rows.append((f"{label}, over {len(v)} runs with c0 perturbed by 0-{len(v) - 1}e-9",
+                     f"{e['mean']:.0f} Pa ({100 * (e['mean'] / me - 1):+.1f} %); the runs {', '.join(f'{x:.0f}' for x in v)} Pa "
+                     f"({100 * (v.min() / me - 1):+.0f} to {100 * (v.max() / me - 1):+.0f} %); impact times within "
+                     f"{100 * abs(e['worst_time']):.1f} %", f"{me:.0f} Pa", "within 30 %",
+                     "yes" if abs(e["mean"] / me - 1) < 0.3 else "**no**"))
+        return e
+
     c0 = float(case_entry("sloshing_spheric10.prm", "Sound speed"))
-    dv = np.array(list(doubled.values()))
-    dm = float(dv.mean())
-    dworst = max(abs(e) for errs in doubled_times.values() for e in errs)
-    rows.append((f"the same with c0 doubled ({2 * c0:.1f} m/s), over {len(dv)} runs with c0 perturbed by 0-{len(dv) - 1}e-9",
-                 f"{dm:.0f} Pa ({100 * (dm / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in dv)} Pa "
-                 f"({100 * (dv.min() / me - 1):+.0f} to {100 * (dv.max() / me - 1):+.0f} %); impact times within "
-                 f"{100 * dworst:.1f} %", f"{me:.0f} Pa", "within 30 %", "yes" if abs(dm / me - 1) < 0.3 else "**no**"))
+    doubled = variant_ensemble("spheric10_c2", SPHERIC10_C0_DOUBLED_RUNS, f"the same with c0 doubled ({2 * c0:.1f} m/s)")
+    dv, dm = doubled["values"], doubled["mean"]
+    wet = variant_ensemble("spheric10_wet", SPHERIC10_WET_RUNS,
+                           "the same read with `Probes/Pressure wet fraction = 0.5` (a point is dry unless the "
+                           "fluid fills half the support's fluid side)")
+    wv, wm = wet["values"], wet["mean"]
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.plot(te, pe, ".", ms=2, color="0.5", label="experiment (SPHERIC 10)")
     ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH")
@@ -515,10 +534,15 @@ def spheric10(build, threads):
                  "spike elsewhere in that window takes the impact's place: at stop 22, in run r10 a splash hit the "
                  "dry sensor at 3.77 s and read 62 kPa (16 kPa over 5 ms), 0.27 s before the second impact, which "
                  "itself came at 4.039 s (-0.7 %). Such spikes are a limit of the point probe: it extrapolates the "
-                 "pressure of whatever fluid lies within the kernel support, however little (a threshold on the "
-                 "wetted fraction of the support, as some codes use for their probes, is not implemented). "
-                 f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled_steps) / run_info(out)['steps']:.1f} times the steps, "
-                 + ("no step capped" if max(doubled_capped) == 0 else f"at most {max(doubled_capped)} steps capped per run")
+                 "pressure of whatever fluid lies within the kernel support, however little. Read with a threshold "
+                 "on the wetted fraction of the support (`Probes/Pressure wet fraction = 0.5`; the same runs, "
+                 f"only the probe differs), {len(wv)} runs give {100 * (wv.min() / me - 1):+.0f} to "
+                 f"{100 * (wv.max() / me - 1):+.0f} % (mean {100 * (wm / me - 1):+.0f} %, median "
+                 f"{100 * (np.median(wv) / me - 1):+.0f} %): much of the excess is the reading of a support that "
+                 "the fluid fills by less than half, the splash and the jet's thin edge, not the pressure of water "
+                 "that covers the sensor. "
+                 f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled['steps']) / run_info(out)['steps']:.1f} times the steps, "
+                 + ("no step capped" if max(doubled["capped"]) == 0 else f"at most {max(doubled['capped'])} steps capped per run")
                  + f") {len(dv)} runs give "
                  f"{100 * (dv.min() / me - 1):+.0f} to {100 * (dv.max() / me - 1):+.0f} % (mean "
                  f"{100 * (dm / me - 1):+.0f} %): the excess over the experiment does not come from the "
@@ -534,7 +558,8 @@ def spheric10(build, threads):
                  {"peaks": peaks, "cost": cost(out),
                   "ensemble_mean_peak_5ms": {k: float(v) for k, v in ensemble.items()},
                   "ensemble_impact_time_errors": ensemble_times,
-                  "c0_doubled_mean_peak_5ms": doubled, "c0_doubled_impact_time_errors": doubled_times})
+                  "c0_doubled_mean_peak_5ms": doubled["means"], "c0_doubled_impact_time_errors": doubled["times"],
+                  "wet_fraction_0_5_mean_peak_5ms": wet["means"], "wet_fraction_0_5_impact_time_errors": wet["times"]})
 
 
 def piston_transfer(kh):

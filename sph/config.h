@@ -113,6 +113,11 @@ struct SphConfig
   double motion_horizon = 0;
 
   std::vector<ProbeSpec> probes;
+  /// A pressure probe (and a force segment's points) reads 0, dry, unless the fluid volume within
+  /// the kernel support, sum V_j W_ij, reaches this fraction of its value at a point on a flat wall
+  /// wetted to well above the support (1/2: the fluid fills half the support). 0: the probe reads
+  /// whatever fluid lies within the support, however little.
+  double probe_wet_fraction = 0;
 
   // Failure detection
   double max_density_deviation = 0.5; // |rho/rho0 - 1| beyond this is a blow-up

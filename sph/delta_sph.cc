@@ -342,19 +342,20 @@ std::size_t DeltaSphScheme::continuity(ParticleSet &ps, const CellGrid &grid) co
 }
 
 bool DeltaSphScheme::pressure_at(const ParticleSet &ps, const CellGrid &grid, double x, double z,
-                                 double ax, double az, double &p) const
+                                 double ax, double az, double &p, double min_volume_sum) const
 {
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    double sw = 0, spw = 0, srx = 0, srz = 0;
+    double sw = 0, spw = 0, srx = 0, srz = 0, svw = 0;
     grid.for_each_near(ps.x, ps.z, x, z, K.radius, [&](std::uint32_t j, double dx, double dz, double r2) {
       if (ps.kind[j] != ParticleKind::fluid) return;
       const double W = K.W(std::sqrt(r2));
       sw += W;
+      svw += ps.mass[j] / ps.rho[j] * W;
       spw += ps.p[j] * W;
       srx += ps.rho[j] * dx * W;
       srz += ps.rho[j] * dz * W;
     });
-    if (sw <= 0.0) { p = 0.0; return false; }
+    if (sw <= 0.0 || svw < min_volume_sum) { p = 0.0; return false; }
     p = (spw - ax * srx + (-config_.gravity - az) * srz) / sw;
     return true;
   });

@@ -966,7 +966,8 @@ double Simulation::pressure_at(ProbeFrame frame, double px, double pz) const
   double x, z, ax, az, p = 0;
   frame_point(frame, px, pz, x, z);
   frame_acceleration(frame, x, z, ax, az);
-  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p);
+  // A flat wall wetted well above the kernel support has sum V_j W_ij = 1/2 at its face.
+  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p, 0.5 * config_.probe_wet_fraction);
   return p;
 }
 

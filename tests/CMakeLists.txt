@@ -8,7 +8,8 @@ add_executable(sph_unit_tests
   sph/test_equation_of_state.cc
   sph/test_neighbour_search.cc
   sph/test_motion.cc
-  sph/test_thread_balance.cc)
+  sph/test_thread_balance.cc
+  sph/test_probes.cc)
 target_link_libraries(sph_unit_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
 # Two threads here whatever scripts/test.sh sets: the unit tests (neighbour search against brute
 # force, kernels) must see the parallel loops; they are short, so oversubscription does not matter.
