@@ -115,6 +115,24 @@ def highpass_rms(T, p, a, b, width=0.2):
     return float(np.sqrt(np.mean((q[s] - smooth[s]) ** 2))), grid, q - smooth
 
 
+def style_pressure_panel(ax, title, ylabel, ytop):
+    """The look shared by the wall-pressure panels against T."""
+    ax.set_title(title, fontsize=9)
+    ax.set_ylabel(ylabel)
+    ax.set_ylim(-0.5, ytop)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+
+
+def save_time_panels(fig, bottom, xlim, path):
+    """Labels the shared T axis on the bottom panel, and writes and closes the figure."""
+    bottom.set_xlim(*xlim)
+    bottom.set_xlabel(r"$T = t\sqrt{g/H}$")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
     """The Zhou dam break again with c0 changed by k parts in 1e9, k = 1..a.ensemble, at each
     resolution: which runs live through the impact, and the spread of the P1 readings' numbers
@@ -178,16 +196,8 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
                     if i == 0 else None)
         ax.axhline(0.3, color="tab:red", lw=0.8, ls="--", label=r"impact threshold 0.3 $\rho g H$")
         ax.axvline(exp_impact, color="k", lw=0.6, ls=":")
-        ax.set_ylim(-0.5, 2.6 if name == "P1" else 1.6)
-        ax.set_title(title, fontsize=9)
-        ax.set_ylabel(rf"$p/(\rho g H)$")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left")
-    axes[1].set_xlim(2.3, 5.2)
-    axes[1].set_xlabel(r"$T = t\sqrt{g/H}$")
-    fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "zhou_ensemble.png"), dpi=120)
-    plt.close(fig)
+        style_pressure_panel(ax, title, r"$p/(\rho g H)$", 2.6 if name == "P1" else 1.6)
+    save_time_panels(fig, axes[1], (2.3, 5.2), os.path.join(a.out, "zhou_ensemble.png"))
     return out_all
 
 
@@ -296,16 +306,8 @@ def main():
         for n, color in zip(res_zh, ("tab:orange", "tab:blue")):
             T, d = zruns[n]
             ax.plot(T, d[name] / norm, color=color, lw=0.7, label=f"hyflume, H/dp = {n}")
-        ax.set_title(title, fontsize=9)
-        ax.set_ylabel(rf"$p_{name[1]}/(\rho g H)$")
-        ax.set_ylim(-0.5, 0.8 if name == "P2" else 1.6)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left")
-    axes[2].set_xlim(2, 7.5)
-    axes[2].set_xlabel(r"$T = t\sqrt{g/H}$")
-    fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "zhou_pressure.png"), dpi=120)
-    plt.close(fig)
+        style_pressure_panel(ax, title, rf"$p_{name[1]}/(\rho g H)$", 0.8 if name == "P2" else 1.6)
+    save_time_panels(fig, axes[2], (2, 7.5), os.path.join(a.out, "zhou_pressure.png"))
 
     # Mean pressure up the right wall over 3 <= T <= 5 against the experiment's and Marrone et al.'s
     # mean at the sensor centre.

@@ -452,37 +452,23 @@ def spheric10(build, threads):
     def impact_time_errors(p):
         return [largest_near(p, q["t_exp"])[0] / q["t_exp"] - 1 for q in peaks]
 
-    ensemble = {"spheric10": float(np.mean(averaged_peaks(p, 0.005)))}
-    ensemble_times = {"spheric10": impact_time_errors(p)}
-    largest = max(averaged_peaks(p, 0.005))  # the largest single (5 ms averaged) peak of the runs
-    for k in range(1, SPHERIC10_RUNS):
-        pk = probes(run(build, f"spheric10_r{k}", threads))
-        ensemble[f"spheric10_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
-        ensemble_times[f"spheric10_r{k}"] = impact_time_errors(pk)
-        largest = max(largest, max(averaged_peaks(pk, 0.005)))
-    all_times = [e for errs in ensemble_times.values() for e in errs]
-    worst_time = max(all_times, key=abs)
-    times_ok = sum(1 for e in all_times if abs(e) < 0.05)
-    vals = np.array(list(ensemble.values()))
-    em = float(vals.mean())
-    rows.append((f"mean of the four peaks (5 ms average), over {len(vals)} runs with c0 perturbed by 0-{len(vals) - 1}e-9",
-                 f"{em:.0f} Pa ({100 * (em / me - 1):+.1f} %); the runs {', '.join(f'{v:.0f}' for v in vals)} Pa "
-                 f"({100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} %)",
-                 f"{me:.0f} Pa", "within 30 %", "yes" if abs(em / me - 1) < 0.3 else "**no**"))
-    def variant_ensemble(prefix, count, label):
-        """The runs prefix_r0..count-1: each one's mean of the four peaks (5 ms average), its impact
-        time errors, steps and capped steps, and the table row of their mean."""
-        e = {"means": {}, "times": {}, "steps": [], "capped": []}
-        for k in range(count):
-            o = run(build, f"{prefix}_r{k}", threads)
+    def variant_ensemble(names, label):
+        """The named runs: each one's mean of the four peaks (5 ms average), its impact time errors,
+        steps, capped steps and largest single (5 ms averaged) peak, and the table row of their mean."""
+        e = {"means": {}, "times": {}, "steps": [], "capped": [], "largest": 0.0}
+        for name in names:
+            o = run(build, name, threads)
             e["steps"].append(run_info(o)["steps"])
             e["capped"].append(run_info(o).get("shifting_steps_beyond_limit", 0))
             pk = probes(o)
-            e["means"][f"{prefix}_r{k}"] = float(np.mean(averaged_peaks(pk, 0.005)))
-            e["times"][f"{prefix}_r{k}"] = impact_time_errors(pk)
+            averaged = averaged_peaks(pk, 0.005)
+            e["means"][name] = float(np.mean(averaged))
+            e["largest"] = max(e["largest"], max(averaged))
+            e["times"][name] = impact_time_errors(pk)
         v = np.array(list(e["means"].values()))
         e["values"], e["mean"] = v, float(v.mean())
-        e["worst_time"] = max((t for errs in e["times"].values() for t in errs), key=abs)
+        e["all_times"] = [t for errs in e["times"].values() for t in errs]
+        e["worst_time"] = max(e["all_times"], key=abs)
         rows.append((f"{label}, over {len(v)} runs with c0 perturbed by 0-{len(v) - 1}e-9",
                      f"{e['mean']:.0f} Pa ({100 * (e['mean'] / me - 1):+.1f} %); the runs {', '.join(f'{x:.0f}' for x in v)} Pa "
                      f"({100 * (v.min() / me - 1):+.0f} to {100 * (v.max() / me - 1):+.0f} %); impact times within "
@@ -490,10 +476,16 @@ def spheric10(build, threads):
                      "yes" if abs(e["mean"] / me - 1) < 0.3 else "**no**"))
         return e
 
+    main = variant_ensemble(["spheric10"] + [f"spheric10_r{k}" for k in range(1, SPHERIC10_RUNS)],
+                            "mean of the four peaks (5 ms average)")
+    ensemble, ensemble_times, largest = main["means"], main["times"], main["largest"]
+    vals, worst_time = main["values"], main["worst_time"]
+    times_ok = sum(1 for e in main["all_times"] if abs(e) < 0.05)
     c0 = float(case_entry("sloshing_spheric10.prm", "Sound speed"))
-    doubled = variant_ensemble("spheric10_c2", SPHERIC10_C0_DOUBLED_RUNS, f"the same with c0 doubled ({2 * c0:.1f} m/s)")
+    doubled = variant_ensemble([f"spheric10_c2_r{k}" for k in range(SPHERIC10_C0_DOUBLED_RUNS)],
+                               f"the same with c0 doubled ({2 * c0:.1f} m/s)")
     dv, dm = doubled["values"], doubled["mean"]
-    wet = variant_ensemble("spheric10_wet", SPHERIC10_WET_RUNS,
+    wet = variant_ensemble([f"spheric10_wet_r{k}" for k in range(SPHERIC10_WET_RUNS)],
                            "the same read with `Probes/Pressure wet fraction = 0.5` (a point is dry unless the "
                            "fluid fills half the support's fluid side)")
     wv, wm = wet["values"], wet["mean"]
@@ -521,7 +513,7 @@ def spheric10(build, threads):
                  "docs/theory.md), +38 % at stop 15 (consistent shifting at full strength). "
                  f"{len(vals)} runs whose c0 differs by 0 to {len(vals) - 1} parts in 1e9, far below anything physical, give "
                  f"{100 * (vals.min() / me - 1):+.0f} to {100 * (vals.max() / me - 1):+.0f} % (mean "
-                 f"{100 * (vals.mean() / me - 1):+.0f} %; {times_ok} of their {len(all_times)} impact times within 5 %, the worst "
+                 f"{100 * (vals.mean() / me - 1):+.0f} %; {times_ok} of their {len(main['all_times'])} impact times within 5 %, the worst "
                  f"{100 * worst_time:+.1f} %): "
                  f"one run's figure is a draw from that spread, the mean over the runs the fairer measure (median "
                  f"{100 * (np.median(vals) / me - 1):+.0f} %; the largest single peak {largest:.0f} Pa). At stop 20 "
