@@ -350,7 +350,7 @@ bool DeltaSphScheme::pressure_at(const ParticleSet &ps, const CellGrid &grid, do
       if (ps.kind[j] != ParticleKind::fluid) return;
       const double W = K.W(std::sqrt(r2));
       sw += W;
-      svw += ps.mass[j] / ps.rho[j] * W;
+      if (min_volume_sum > 0.0) svw += ps.mass[j] / ps.rho[j] * W; // only when a threshold is set
       spw += ps.p[j] * W;
       srx += ps.rho[j] * dx * W;
       srz += ps.rho[j] * dz * W;
