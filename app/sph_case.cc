@@ -126,6 +126,20 @@ void declare_sph_parameters(ParameterHandler &prm)
           "1/2 on a flat wall wetted well above the support). 0: the probe reads whatever fluid lies "
           "within the support, however little, so that a single splash particle on a dry sensor reads "
           "its own pressure (the default; the validation reports use it).");
+  declare(prm, "Pressure reading", "fluid", Patterns::Selection("fluid|membrane"), "-",
+          "What a pressure probe (and each point of a force segment) reads where the fluid fills only "
+          "part of the kernel support's half on the fluid side. fluid: the fluid's own pressure, "
+          "extrapolated over the part it does not fill (normalised by the fluid's sum W, after Oger et "
+          "al. 2006), so that one splash particle on a dry sensor reads its own pressure. membrane: the "
+          "dry part reads the ambient 0, as on a sensor membrane that the water covers in part: the "
+          "fluid's pressure times the wetted fraction 2 sum V_j W (at most 1). Under water the two "
+          "agree to the kernel's lattice-sum error (0.1 % in the hydrostatic tank).");
+  declare(prm, "Write wetted fraction", "false", Patterns::Bool(), "-",
+          "Write, next to each pressure probe NAME, a column NAME_wet: the fraction of the kernel "
+          "support's half on the fluid side that the fluid fills, 2 sum V_j W (1 on a flat wall wetted "
+          "well above the support, 0 dry; a sensor face averages its 11 points). It tells a wetted "
+          "sensor from one that splash touches, and lets any wet-fraction threshold be applied to a "
+          "point probe afterwards: reading = NAME where NAME_wet >= fraction, else 0.");
   declare(prm, "Gauges", "",
           Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
           "Water-level gauges 'name: x' separated by ';': free-surface elevation z at x [m].");
@@ -315,9 +329,15 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     if (!names.insert(p.name).second)
       refuse(file, "Probes/" + entry, "repeats the column name '" + p.name + "'",
              "unique probe names other than t, mass and the energy columns");
+    if (p.type == sph::ProbeType::pressure && c.probe_write_wetted && !names.insert(p.name + "_wet").second)
+      refuse(file, "Probes/" + entry, "has a probe whose wetted-fraction column '" + p.name + "_wet' repeats a column name",
+             "unique probe names (with Write wetted fraction, NAME_wet is taken for each pressure probe NAME)");
     c.probes.push_back(p);
   };
+  c.probe_write_wetted = prm.get_bool("Write wetted fraction");
   c.probe_wet_fraction = prm.get_double("Pressure wet fraction");
+  c.probe_reading = prm.get("Pressure reading") == "membrane" ? sph::SphConfig::PressureReading::membrane
+                                                               : sph::SphConfig::PressureReading::fluid;
   for (const std::string &item : split(prm.get("Pressure"), ';'))
     {
       const auto colon = item.find(':');

@@ -44,6 +44,15 @@ P1_READINGS = ("P1", "P1_face", "P1_adami")
 # The arrival of the stream at the right wall, T = t sqrt(g/H): the experiment's P1 rises through
 # 0.3 rho g H at T = 2.573.
 ARRIVAL_T = (2.4, 2.7)
+# The point probe P1 read as `Probes/Pressure wet fraction` would read it at each of these
+# fractions: 0 (dry) where its column P1_wet, the fraction of the support's fluid side that the
+# water fills, is below the fraction. Only the probe differs, not the flow.
+WET_FRACTIONS = (0.1, 0.2, 0.3, 0.5)
+
+
+def read_wet(d, name, fraction):
+    """A point probe's reading with the wet-fraction threshold applied after the run."""
+    return np.where(d[name + "_wet"] >= fraction, d[name], 0.0)
 
 
 def first_two(columns):
@@ -133,6 +142,17 @@ def save_time_panels(fig, bottom, xlim, path):
     plt.close(fig)
 
 
+def spread(metrics):
+    """Over several runs' sensor_metrics: how many impact times are within 5 %, how many runs never
+    cross the threshold, and the ranges of the impact-time and mean errors."""
+    errors = [x["impact_error"] for x in metrics if np.isfinite(x["impact_error"])]
+    means = [x["mean_error"] for x in metrics]
+    return {"impact_within_5_percent": sum(1 for e in errors if abs(e) <= 0.05),
+            "impact_never_crossed": len(metrics) - len(errors),
+            "impact_error_range": [min(errors), max(errors)] if errors else None,
+            "mean_error_range": [min(means), max(means)] if means else None}
+
+
 def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
     """The Zhou dam break again with c0 changed by k parts in 1e9, k = 1..a.ensemble, at each
     resolution: which runs live through the impact, and the spread of the P1 readings' numbers
@@ -170,6 +190,11 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
             sel = (T >= ARRIVAL_T[0]) & (T <= ARRIVAL_T[1])
             for probe in P1_READINGS:
                 r[probe]["arrival_max"] = float(np.nanmax(d[probe][sel] / norm))
+            r["P1_wet_threshold"] = {str(f): sensor_metrics(T, read_wet(d, "P1", f) / norm, exp_impact, exp_mean)
+                                     for f in WET_FRACTIONS}
+            # as `Probes/Pressure reading = membrane` reads it (the dry part of the support at 0)
+            r["P1_membrane"] = sensor_metrics(T, np.minimum(d["P1_wet"], 1.0) * d["P1"] / norm,
+                                              exp_impact, exp_mean)
         lived = [r for r in runs if r["status"] == "ok"]
         summary = {"runs": runs, "ran_through": len(lived), "of": len(runs), "arrival_window_T": list(ARRIVAL_T)}
         for probe in P1_READINGS:
@@ -182,6 +207,9 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
                 v = [r[probe][key] for r in lived if np.isfinite(r[probe][key])]
                 summary[f"{probe}_{key}_range"] = [min(v), max(v)] if v else None
                 summary[f"{probe}_{key}_mean"] = float(np.mean(v)) if v else None
+        for f in WET_FRACTIONS:
+            summary[f"P1_wet_{f}"] = spread([r["P1_wet_threshold"][str(f)] for r in lived])
+        summary["P1_membrane"] = spread([r["P1_membrane"] for r in lived])
         out_all[str(n)] = summary
     n = resolutions[-1]
     fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
@@ -291,8 +319,20 @@ def main():
              "spilled_particles": info.get("spilled_particles"), "spilled_mass": info.get("spilled_mass")}
         r["wall_profile_mean_3_5"] = [[z, window_mean(T, d[f"wall_{1000 * z:.0f}mm"] / norm, 3, 5)]
                                       for z in profile_z]
+        # how much of each point's support the water fills, on average over the window
+        r["wall_profile_wet_3_5"] = [[z, window_mean(T, d[f"wall_{1000 * z:.0f}mm_wet"], 3, 5)]
+                                     for z in profile_z]
+        r["P1_wet_mean_2_6_to_3_2"] = window_mean(T, d["P1_wet"], 2.6, 3.2)
         for probe in P1_READINGS:
             r[probe] = sensor_metrics(T, d[probe] / norm, exp_impact, exp_mean)
+        # The same flow read with `Probes/Pressure reading = membrane` (the dry part of a support
+        # reads 0): for the sensor faces the run itself must read so, point by point.
+        out_m = os.path.join(a.work, f"zhou_{n}_membrane")
+        run(a.build, "dambreak_zhou.prm", out_m,
+            [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0", "Probes/Pressure reading=membrane"])
+        dm = probes(out_m)
+        r["membrane"] = {probe: sensor_metrics(dm["t"] * np.sqrt(G / H_ZHOU), dm[probe] / norm, exp_impact, exp_mean)
+                         for probe in P1_READINGS}
         results["zhou"][str(n)] = r
     fig, axes = plt.subplots(3, 1, figsize=(9, 10.5), sharex=True)
     panels = ((axes[0], "P1", "P1 (point at the sensor centre, 0.160 m)", exp1, mar1),
@@ -311,10 +351,12 @@ def main():
 
     # Mean pressure up the right wall over 3 <= T <= 5 against the experiment's and Marrone et al.'s
     # mean at the sensor centre.
-    fig, ax = plt.subplots(figsize=(5, 5))
+    fig, (ax, axw) = plt.subplots(1, 2, figsize=(8.5, 5), sharey=True, gridspec_kw={"width_ratios": [3, 2]})
     for n, color in zip(res_zh, ("tab:orange", "tab:blue")):
         prof = np.array(results["zhou"][str(n)]["wall_profile_mean_3_5"])
         ax.plot(prof[:, 1], prof[:, 0], "o-", color=color, ms=3, label=f"hyflume, H/dp = {n}")
+        wet = np.array(results["zhou"][str(n)]["wall_profile_wet_3_5"])
+        axw.plot(wet[:, 1], wet[:, 0], "o-", color=color, ms=3, label=f"H/dp = {n}")
         mean_adami = results["zhou"][str(n)]["P1_adami"]["mean_3_5"]
         ax.plot([mean_adami, mean_adami], [0.07, 0.16], "-", color=color, lw=4, alpha=0.4,
                 label=f"hyflume on the sensor of Adami et al. 2012, H/dp = {n}")
@@ -326,6 +368,11 @@ def main():
     ax.set_ylabel("z on the right wall [m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
+    axw.axhline(0.16, color="k", lw=0.6, ls=":")
+    axw.set_xlim(0, 1.1)
+    axw.set_xlabel("mean wetted fraction (1: covered)")
+    axw.grid(alpha=0.3)
+    axw.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "zhou_wall_profile.png"), dpi=120)
     plt.close(fig)

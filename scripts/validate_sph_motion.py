@@ -44,9 +44,9 @@ WORK = os.path.join(ROOT, "docs", "validation", "work", "motion")
 # peaks are chaotic, and the mean over the runs is the figure judged.
 SPHERIC10_RUNS = 12
 SPHERIC10_C0_DOUBLED_RUNS = 4
-# and read by probes that take a point as dry unless the fluid fills half of the kernel support's
-# fluid side (Probes/Pressure wet fraction = 0.5), k = 0..5
-SPHERIC10_WET_RUNS = 6
+# The same runs read as a probe with `Probes/Pressure wet fraction` set to each of these would read
+# them (dry, 0, where the sensor's column sensor_wet is below the fraction): only the probe differs.
+SPHERIC10_WET_FRACTIONS = (0.1, 0.2, 0.3, 0.5)
 
 # name -> (case file, --set overrides). The same list is what was run for the committed numbers.
 OMEGA1 = float(np.sqrt(G * np.pi / 2 * np.tanh(np.pi / 2)))  # 2 m tank, 1 m deep
@@ -95,10 +95,6 @@ RUNS = {
     **{f"spheric10_c2_r{k}": ("sloshing_spheric10",
                               [f"SPH/Sound speed={2 * float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}"])
        for k in range(SPHERIC10_C0_DOUBLED_RUNS)},
-    **{f"spheric10_wet_r{k}": ("sloshing_spheric10",
-                               [f"SPH/Sound speed={float(case_entry('sloshing_spheric10.prm', 'Sound speed')) * (1 + k * 1e-9):.12f}",
-                                "Probes/Pressure wet fraction=0.5"])
-       for k in range(SPHERIC10_WET_RUNS)},
     "resonant": ("sloshing_resonant", []),
     "random": ("sloshing_random", []),
 }
@@ -452,15 +448,16 @@ def spheric10(build, threads):
     def impact_time_errors(p):
         return [largest_near(p, q["t_exp"])[0] / q["t_exp"] - 1 for q in peaks]
 
-    def variant_ensemble(names, label):
+    def variant_ensemble(names, label, read=lambda pk: pk):
         """The named runs: each one's mean of the four peaks (5 ms average), its impact time errors,
-        steps, capped steps and largest single (5 ms averaged) peak, and the table row of their mean."""
+        steps, capped steps and largest single (5 ms averaged) peak, and the table row of their mean.
+        read: what the sensor reads, from the run's probe columns."""
         e = {"means": {}, "times": {}, "steps": [], "capped": [], "largest": 0.0}
         for name in names:
             o = run(build, name, threads)
             e["steps"].append(run_info(o)["steps"])
             e["capped"].append(run_info(o).get("shifting_steps_beyond_limit", 0))
-            pk = probes(o)
+            pk = read(probes(o))
             averaged = averaged_peaks(pk, 0.005)
             e["means"][name] = float(np.mean(averaged))
             e["largest"] = max(e["largest"], max(averaged))
@@ -476,8 +473,8 @@ def spheric10(build, threads):
                      "yes" if abs(e["mean"] / me - 1) < 0.3 else "**no**"))
         return e
 
-    main = variant_ensemble(["spheric10"] + [f"spheric10_r{k}" for k in range(1, SPHERIC10_RUNS)],
-                            "mean of the four peaks (5 ms average)")
+    main_runs = ["spheric10"] + [f"spheric10_r{k}" for k in range(1, SPHERIC10_RUNS)]
+    main = variant_ensemble(main_runs, "mean of the four peaks (5 ms average)")
     ensemble, ensemble_times, largest = main["means"], main["times"], main["largest"]
     vals, worst_time = main["values"], main["worst_time"]
     times_ok = sum(1 for e in main["all_times"] if abs(e) < 0.05)
@@ -485,13 +482,38 @@ def spheric10(build, threads):
     doubled = variant_ensemble([f"spheric10_c2_r{k}" for k in range(SPHERIC10_C0_DOUBLED_RUNS)],
                                f"the same with c0 doubled ({2 * c0:.1f} m/s)")
     dv, dm = doubled["values"], doubled["mean"]
-    wet = variant_ensemble([f"spheric10_wet_r{k}" for k in range(SPHERIC10_WET_RUNS)],
-                           "the same read with `Probes/Pressure wet fraction = 0.5` (a point is dry unless the "
-                           "fluid fills half the support's fluid side)")
-    wv, wm = wet["values"], wet["mean"]
+    # The same runs read as dry where the water fills less than a fraction of the sensor's support
+    # (what `Probes/Pressure wet fraction` does in the run, applied to the column sensor_wet).
+    wet = {f: variant_ensemble(main_runs, f"the same runs read with `Probes/Pressure wet fraction = {f}` "
+                               "(dry where the water fills less of the support's fluid side)",
+                               lambda pk, f=f: {"t": pk["t"], "sensor": np.where(pk["sensor_wet"] >= f, pk["sensor"], 0.0)})
+           for f in SPHERIC10_WET_FRACTIONS}
+    # and read as `Probes/Pressure reading = membrane` reads them: the dry part of the support at
+    # the ambient 0, so the fluid's pressure times the wetted fraction, min(sensor_wet, 1)
+    membrane = variant_ensemble(main_runs, "the same runs read with `Probes/Pressure reading = membrane` (the dry "
+                                "part of the support reads 0: the fluid's pressure times min(sensor_wet, 1))",
+                                lambda pk: {"t": pk["t"], "sensor": np.minimum(pk["sensor_wet"], 1.0) * pk["sensor"]})
+    # what the membrane reading does to the Zhou dam break's impact (validate_dambreak.py's results)
+    try:
+        with open(os.path.join(ROOT, "docs", "validation", "dambreak", "results.json")) as f:
+            zm = json.load(f)["zhou"]
+        zhou_membrane_late = " and ".join(f"{100 * zm[n]['membrane']['P1']['impact_error']:+.0f} % at H/dp = {n}"
+                                          for n in ("50", "100"))
+    except (OSError, KeyError):
+        zhou_membrane_late = "late (run scripts/validate_dambreak.py)"
+    # How wet the sensor is at each of the runs' impact peaks (the 5 ms window's mean of sensor_wet)
+    wet_at_peaks = []
+    for name in main_runs:
+        pk = probes(os.path.join(WORK, name))
+        for q in peaks:
+            t_sph = largest_near(pk, q["t_exp"])[0]
+            m = np.abs(pk["t"] - t_sph) <= 0.0025
+            wet_at_peaks.append(float(np.mean(pk["sensor_wet"][m])))
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.plot(te, pe, ".", ms=2, color="0.5", label="experiment (SPHERIC 10)")
-    ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH")
+    ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH (default reading: the fluid's pressure)")
+    ax.plot(p["t"], np.minimum(p["sensor_wet"], 1.0) * p["sensor"], lw=0.7, alpha=0.8,
+            label="the same run, read as Probes/Pressure reading = membrane")
     for q in peaks:
         ax.plot(q["t_exp"], q["p_exp"], "kv")
         ax.plot(q["t_sph"], q["p_sph"], "r^")
@@ -526,13 +548,25 @@ def spheric10(build, threads):
                  "spike elsewhere in that window takes the impact's place: at stop 22, in run r10 a splash hit the "
                  "dry sensor at 3.77 s and read 62 kPa (16 kPa over 5 ms), 0.27 s before the second impact, which "
                  "itself came at 4.039 s (-0.7 %). Such spikes are a limit of the point probe: it extrapolates the "
-                 "pressure of whatever fluid lies within the kernel support, however little. Read with a threshold "
-                 "on the wetted fraction of the support (`Probes/Pressure wet fraction = 0.5`; the same runs, "
-                 f"only the probe differs), {len(wv)} runs give {100 * (wv.min() / me - 1):+.0f} to "
-                 f"{100 * (wv.max() / me - 1):+.0f} % (mean {100 * (wm / me - 1):+.0f} %, median "
-                 f"{100 * (np.median(wv) / me - 1):+.0f} %): much of the excess is the reading of a support that "
-                 "the fluid fills by less than half, the splash and the jet's thin edge, not the pressure of water "
-                 "that covers the sensor. "
+                 "pressure of whatever fluid lies within the kernel support, however little. Each run writes the "
+                 "sensor's wetted fraction, the share of the support's fluid side that the water fills (column "
+                 f"`sensor_wet`, `Probes/Write wetted fraction`; 1 under water, {p['sensor_wet'][0]:.2f} at rest, the sensor being at "
+                 f"the still-water level). At the {len(wet_at_peaks)} peaks it is {np.median(wet_at_peaks):.2f} in median, "
+                 f"and below 0.1 at {sum(1 for w in wet_at_peaks if w < 0.1)} of them: many peaks are read from splash or the "
+                 "jet's thin edge on a sensor the water does not cover. Reading those as dry (`Probes/Pressure wet "
+                 "fraction`, applied to the column after the run, as the threshold does in the run; the runs are "
+                 "the same) lowers the mean step by step with the threshold: "
+                 + ", ".join(f"{100 * (wet[f]['mean'] / me - 1):+.0f} % at {f}" for f in SPHERIC10_WET_FRACTIONS)
+                 + f". `Probes/Pressure reading = membrane`, where the dry part of the support reads the ambient 0 as "
+                 f"on a sensor membrane, gives {100 * (membrane['mean'] / me - 1):+.0f} % (the runs "
+                 f"{100 * (membrane['values'].min() / me - 1):+.0f} to {100 * (membrane['values'].max() / me - 1):+.0f} %), within "
+                 f"30 %, but {sum(1 for e in membrane['all_times'] if abs(e) >= 0.05)} of its {len(membrane['all_times'])} "
+                 "impact times are more than 5 % off: in those runs a later reading of water that covers the sensor "
+                 "is larger than the impact's, whose jet covers it only in part. On the Zhou dam break the same "
+                 f"reading puts the sensor-centre impact late, {zhou_membrane_late} (docs/validation/dambreak). So the "
+                 "verdict on the 30 % turns on how a probe reads a support the water fills in part, and no one "
+                 "reading meets every pressure criterion of the two cases: the issue's probe (the default) meets "
+                 "the impact times, not the magnitudes. "
                  f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled['steps']) / run_info(out)['steps']:.1f} times the steps, "
                  + ("no step capped" if max(doubled["capped"]) == 0 else f"at most {max(doubled['capped'])} steps capped per run")
                  + f") {len(dv)} runs give "
@@ -551,7 +585,11 @@ def spheric10(build, threads):
                   "ensemble_mean_peak_5ms": {k: float(v) for k, v in ensemble.items()},
                   "ensemble_impact_time_errors": ensemble_times,
                   "c0_doubled_mean_peak_5ms": doubled["means"], "c0_doubled_impact_time_errors": doubled["times"],
-                  "wet_fraction_0_5_mean_peak_5ms": wet["means"], "wet_fraction_0_5_impact_time_errors": wet["times"]})
+                  "wet_fraction_mean_peak_5ms": {str(f): e["means"] for f, e in wet.items()},
+                  "wet_fraction_impact_time_errors": {str(f): e["times"] for f, e in wet.items()},
+                  "membrane_mean_peak_5ms": membrane["means"],
+                  "membrane_impact_time_errors": membrane["times"],
+                  "sensor_wet_at_the_peaks": wet_at_peaks})
 
 
 def piston_transfer(kh):

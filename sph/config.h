@@ -118,6 +118,15 @@ struct SphConfig
   /// wetted to well above the support (1/2: the fluid fills half the support). 0: the probe reads
   /// whatever fluid lies within the support, however little.
   double probe_wet_fraction = 0;
+  /// What the part of a pressure probe's support that no fluid fills contributes: `fluid`, the
+  /// fluid's pressure extrapolated over it (the kernel sum normalised by the fluid's sum W, after
+  /// Oger et al. 2006); `membrane`, the ambient 0, as on the dry part of a sensor membrane (the
+  /// reading is the fluid's times the wetted fraction 2 sum V_j W_ij, at most 1).
+  enum class PressureReading { fluid, membrane } probe_reading = PressureReading::fluid;
+  /// Write, next to each pressure probe, the fraction of its support's fluid side that the fluid
+  /// fills (column NAME_wet; a sensor face averages its points), to tell a wetted sensor from one
+  /// that a splash touches.
+  bool probe_write_wetted = false;
 
   // Failure detection
   double max_density_deviation = 0.5; // |rho/rho0 - 1| beyond this is a blow-up

@@ -342,19 +342,22 @@ std::size_t DeltaSphScheme::continuity(ParticleSet &ps, const CellGrid &grid) co
 }
 
 bool DeltaSphScheme::pressure_at(const ParticleSet &ps, const CellGrid &grid, double x, double z,
-                                 double ax, double az, double &p, double min_volume_sum) const
+                                 double ax, double az, double &p, double min_volume_sum,
+                                 double *volume_sum) const
 {
+  const bool want_volume = min_volume_sum > 0.0 || volume_sum; // the default does no extra work
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
     double sw = 0, spw = 0, srx = 0, srz = 0, svw = 0;
     grid.for_each_near(ps.x, ps.z, x, z, K.radius, [&](std::uint32_t j, double dx, double dz, double r2) {
       if (ps.kind[j] != ParticleKind::fluid) return;
       const double W = K.W(std::sqrt(r2));
       sw += W;
-      if (min_volume_sum > 0.0) svw += ps.mass[j] / ps.rho[j] * W; // only when a threshold is set
+      if (want_volume) svw += ps.mass[j] / ps.rho[j] * W;
       spw += ps.p[j] * W;
       srx += ps.rho[j] * dx * W;
       srz += ps.rho[j] * dz * W;
     });
+    if (volume_sum) *volume_sum = svw;
     if (sw <= 0.0 || svw < min_volume_sum) { p = 0.0; return false; }
     p = (spw - ax * srx + (-config_.gravity - az) * srz) / sw;
     return true;

@@ -53,9 +53,11 @@ public:
   /// Pressure at a point (a wall probe), extrapolated from the fluid exactly as for a wall
   /// particle (Adami et al. 2012), with (ax, az) the acceleration of the wall the probe sits on.
   /// Returns false, with p = 0, if no fluid particle lies within the kernel support or the fluid
-  /// volume there, sum V_j W_ij, is below min_volume_sum (a dry point).
+  /// volume there, sum V_j W_ij, is below min_volume_sum (a dry point). If volume_sum is given,
+  /// it receives that sum.
   bool pressure_at(const ParticleSet &ps, const CellGrid &grid, double x, double z, double ax,
-                   double az, double &p, double min_volume_sum = 0.0) const;
+                   double az, double &p, double min_volume_sum = 0.0,
+                   double *volume_sum = nullptr) const;
 
 private:
   SphConfig config_;

@@ -961,13 +961,18 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
   });
 }
 
-double Simulation::pressure_at(ProbeFrame frame, double px, double pz) const
+double Simulation::pressure_at(ProbeFrame frame, double px, double pz, double *wetted) const
 {
-  double x, z, ax, az, p = 0;
+  double x, z, ax, az, p = 0, volume_sum = 0;
   frame_point(frame, px, pz, x, z);
   frame_acceleration(frame, x, z, ax, az);
+  const bool membrane = config_.probe_reading == SphConfig::PressureReading::membrane;
   // A flat wall wetted well above the kernel support has sum V_j W_ij = 1/2 at its face.
-  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p, 0.5 * config_.probe_wet_fraction);
+  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p, 0.5 * config_.probe_wet_fraction,
+                      wetted || membrane ? &volume_sum : nullptr);
+  if (wetted) *wetted = 2 * volume_sum;
+  // The dry part of a membrane feels the ambient 0: the reading is the wetted part's share.
+  if (membrane) p *= std::min(2 * volume_sum, 1.0);
   return p;
 }
 
@@ -1026,7 +1031,10 @@ std::vector<std::string> Simulation::probe_names() const
         names.push_back(p.name + "_Fz");
       }
     else
-      names.push_back(p.name);
+      {
+        names.push_back(p.name);
+        if (p.type == ProbeType::pressure && config_.probe_write_wetted) names.push_back(p.name + "_wet");
+      }
   for (const char *s : {"mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed"})
     names.emplace_back(s);
   if (config_.damping.length > 0) names.emplace_back("damping_loss");
@@ -1040,10 +1048,14 @@ std::vector<double> Simulation::probe_values() const
   const std::size_t np = config_.probes.size();
   std::vector<std::size_t> column(np);
   std::size_t nv = 0;
+  const auto width = [&](const ProbeSpec &p) -> std::size_t {
+    if (p.type == ProbeType::force) return 2;
+    return p.type == ProbeType::pressure && config_.probe_write_wetted ? 2 : 1;
+  };
   for (std::size_t k = 0; k < np; ++k)
     {
       column[k] = nv;
-      nv += config_.probes[k].type == ProbeType::force ? 2 : 1;
+      nv += width(config_.probes[k]);
     }
   std::vector<double> v(nv);
 #pragma omp parallel for schedule(dynamic, 1)
@@ -1056,13 +1068,16 @@ std::vector<double> Simulation::probe_values() const
           case ProbeType::pressure: {
             // A sensor face is sampled at 11 points along it and averaged.
             const int n = p.segment ? 11 : 1;
-            double sum = 0;
+            double sum = 0, wet_sum = 0, wet = 0;
             for (int q = 0; q < n; ++q)
               {
                 const double s = n > 1 ? double(q) / (n - 1) : 0.0;
-                sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z));
+                sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z),
+                                   config_.probe_write_wetted ? &wet : nullptr);
+                wet_sum += wet;
               }
             out[0] = sum / n;
+            if (config_.probe_write_wetted) out[1] = wet_sum / n;
             break;
           }
           case ProbeType::gauge: out[0] = surface_elevation(p.x, p.frame); break;

@@ -44,3 +44,50 @@ TEST(PressureProbes, WetFractionTurnsALoneSplashParticleDry)
   EXPECT_NE(p_all[1], 0.0);
   EXPECT_EQ(p_wet[1], 0.0);
 }
+
+TEST(PressureProbes, WettedFractionColumnTellsAWettedSensorFromASplash)
+{
+  SphConfig c = tank_with_a_lone_particle(0.0);
+  c.probe_write_wetted = true;
+  c.probes.push_back({"bottom_face", ProbeType::pressure, 0.5, 0.0});
+  c.probes.back().segment = true;
+  c.probes.back().x1 = 1.5;
+  c.probes.back().z1 = 0.0;
+  Simulation with(c), without(tank_with_a_lone_particle(0.0));
+  const auto names = with.probe_names();
+  ASSERT_GE(names.size(), 6u);
+  EXPECT_EQ(names[0], "under_water");
+  EXPECT_EQ(names[1], "under_water_wet");
+  EXPECT_EQ(names[2], "lone_particle");
+  EXPECT_EQ(names[3], "lone_particle_wet");
+  EXPECT_EQ(names[5], "bottom_face_wet");
+  const auto v = with.probe_values(), v0 = without.probe_values();
+  // The column only adds output: the readings are those without it, bit for bit.
+  EXPECT_EQ(v[0], v0[0]);
+  EXPECT_EQ(v[2], v0[1]);
+  // On a wall face under water the fluid fills the support's fluid half, 2 sum V_j W = 1 to the
+  // kernel's lattice-sum error (the wall's own dummy particles are not counted), on the bottom face
+  // as on the side wall.
+  EXPECT_NEAR(v[1], 1.0, 0.05);
+  EXPECT_NEAR(v[5], 1.0, 0.05);
+  // The lone particle, 1.5 dp from the face, fills a small part of it: below the 1/2 that the
+  // threshold of the test above takes for wet, and above 0.
+  EXPECT_GT(v[3], 0.0);
+  EXPECT_LT(v[3], 0.25);
+}
+
+TEST(PressureProbes, MembraneReadingIsTheFluidsTimesTheWettedFraction)
+{
+  SphConfig fluid = tank_with_a_lone_particle(0.0), membrane = fluid;
+  fluid.probe_write_wetted = true;
+  membrane.probe_reading = SphConfig::PressureReading::membrane;
+  Simulation f(fluid), m(membrane);
+  const auto vf = f.probe_values(), vm = m.probe_values();
+  // columns of `fluid`: under_water, under_water_wet, lone_particle, lone_particle_wet
+  // Under water the membrane reads the fluid's pressure to the kernel's lattice-sum error.
+  EXPECT_NEAR(vm[0] / vf[0], 1.0, 2e-3);
+  EXPECT_LE(vm[0], vf[0]);
+  // The lone splash particle covers a small part of the support: the dry rest reads 0.
+  EXPECT_DOUBLE_EQ(vm[1], vf[2] * vf[3]);
+  EXPECT_LT(std::abs(vm[1]), 0.25 * std::abs(vf[2]));
+}
