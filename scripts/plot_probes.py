@@ -97,13 +97,19 @@ def main():
     info = run_info(a.run_dir)
     out = a.out or os.path.join(a.run_dir, "pictures")
     os.makedirs(out, exist_ok=True)
-    named = [c for c in d if c != "t" and c not in BUILTIN]
+    # a pressure probe's wetted fraction (Probes/Write wetted fraction) goes on its probe's panel
+    named = [c for c in d if c != "t" and c not in BUILTIN and not (c.endswith("_wet") and c[:-4] in d)]
     if named:
         fig, axes = plt.subplots(len(named), 1, figsize=(9, 2.2 * len(named)), sharex=True, squeeze=False)
         for ax, c in zip(axes[:, 0], named):
             ax.plot(d["t"], d[c], lw=0.8)
             ax.set_ylabel(c)
             ax.grid(alpha=0.3)
+            if c + "_wet" in d:
+                wet = ax.twinx()
+                wet.plot(d["t"], d[c + "_wet"], lw=0.6, color="0.6")
+                wet.set_ylim(0, 1.2)
+                wet.set_ylabel("wetted", color="0.4", fontsize=8)
         axes[-1, 0].set_xlabel("t [s]")
         fig.tight_layout()
         fig.savefig(os.path.join(out, "probes.png"), dpi=110)
