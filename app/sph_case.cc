@@ -122,24 +122,25 @@ void declare_sph_parameters(ParameterHandler &prm)
           "next to the point, extrapolated to it as for a wall particle [Pa].");
   declare(prm, "Pressure wet fraction", "0", Patterns::Double(0, 1), "-",
           "A pressure probe (and each point of a force segment) reads 0, dry, unless the fluid fills at "
-          "least this fraction of the kernel support's half on the fluid side (sum V_j W = fraction/2; "
-          "1/2 on a flat wall wetted well above the support). 0: the probe reads whatever fluid lies "
-          "within the support, however little, so that a single splash particle on a dry sensor reads "
-          "its own pressure (the default; the validation reports use it).");
+          "least this share of the kernel support outside the walls (its wetted fraction, sum over the "
+          "fluid of V_j W divided by 1 - the same sum over the wall particles; 1 covered, at a flat wall "
+          "and in a corner alike). 0: the probe reads whatever fluid lies within the support, however "
+          "little, so that a single splash particle on a dry sensor reads its own pressure (the default; "
+          "the validation reports use it).");
   declare(prm, "Pressure reading", "fluid", Patterns::Selection("fluid|membrane"), "-",
           "What a pressure probe (and each point of a force segment) reads where the fluid fills only "
-          "part of the kernel support's half on the fluid side. fluid: the fluid's own pressure, "
-          "extrapolated over the part it does not fill (normalised by the fluid's sum W, after Oger et "
-          "al. 2006), so that one splash particle on a dry sensor reads its own pressure. membrane: the "
-          "dry part reads the ambient 0, as on a sensor membrane that the water covers in part: the "
-          "fluid's pressure times the wetted fraction 2 sum V_j W (at most 1). Under water the two "
-          "agree to the kernel's lattice-sum error (0.1 % in the hydrostatic tank).");
+          "part of the kernel support outside the walls. fluid: the fluid's own pressure, extrapolated "
+          "over the part it does not fill (normalised by the fluid's sum W, after Oger et al. 2006), so "
+          "that one splash particle on a dry sensor reads its own pressure. membrane: the dry part reads "
+          "the ambient 0, as on a sensor membrane that the water covers in part: the fluid's pressure "
+          "times the wetted fraction (at most 1). Under water the two agree to the kernel's lattice-sum "
+          "error (0.2 % in the hydrostatic tank, corners included).");
   declare(prm, "Write wetted fraction", "false", Patterns::Bool(), "-",
-          "Write, next to each pressure probe NAME, a column NAME_wet: the fraction of the kernel "
-          "support's half on the fluid side that the fluid fills, 2 sum V_j W (1 on a flat wall wetted "
-          "well above the support, 0 dry; a sensor face averages its 11 points). It tells a wetted "
-          "sensor from one that splash touches, and lets any wet-fraction threshold be applied to a "
-          "point probe afterwards: reading = NAME where NAME_wet >= fraction, else 0.");
+          "Write, next to each pressure probe NAME, a column NAME_wet: its wetted fraction, the share of "
+          "the kernel support outside the walls that the fluid fills (1 covered, 0 dry; a sensor face "
+          "averages its 11 points; at ghost walls the wall is taken as flat). It tells a wetted sensor "
+          "from one that splash touches, and lets any wet-fraction threshold be applied to a point probe "
+          "afterwards: reading = NAME where NAME_wet >= fraction, else 0.");
   declare(prm, "Gauges", "",
           Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
           "Water-level gauges 'name: x' separated by ';': free-surface elevation z at x [m].");

@@ -35,6 +35,19 @@ def probes(run_dir):
     return read_csv(os.path.join(run_dir, "probes.csv"))
 
 
+def probe_reading(d, name, reading="fluid", wet_fraction=0.0):
+    """A point pressure probe's column read after the run as `Probes/Pressure reading` and
+    `Probes/Pressure wet fraction` would read it in the run, from its wetted fraction NAME_wet
+    (`Probes/Write wetted fraction`): 0 (dry) where that is below wet_fraction, and times it (at
+    most 1) for the membrane reading. For a point this is what the code does; a sensor face
+    averages points that each read so, which its averaged column cannot redo."""
+    if name + "_wet" not in d:
+        raise KeyError(f"probes.csv has no column {name}_wet: rerun with Probes/Write wetted fraction = true")
+    wet = d[name + "_wet"]
+    p = np.where(wet >= wet_fraction, d[name], 0.0)
+    return np.minimum(wet, 1.0) * p if reading == "membrane" else p
+
+
 def run_info(run_dir):
     with open(os.path.join(run_dir, "run.json")) as f:
         return json.load(f)

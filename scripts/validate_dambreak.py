@@ -32,7 +32,7 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import case_entry, probes, refdata, run_info  # noqa: E402
+from refdata import case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
 
 G = 9.81
 A_MM = 0.05715  # Martin & Moyce column width [m]
@@ -45,14 +45,9 @@ P1_READINGS = ("P1", "P1_face", "P1_adami")
 # 0.3 rho g H at T = 2.573.
 ARRIVAL_T = (2.4, 2.7)
 # The point probe P1 read as `Probes/Pressure wet fraction` would read it at each of these
-# fractions: 0 (dry) where its column P1_wet, the fraction of the support's fluid side that the
+# fractions: 0 (dry) where its column P1_wet, the share of the support outside the walls that the
 # water fills, is below the fraction. Only the probe differs, not the flow.
 WET_FRACTIONS = (0.1, 0.2, 0.3, 0.5)
-
-
-def read_wet(d, name, fraction):
-    """A point probe's reading with the wet-fraction threshold applied after the run."""
-    return np.where(d[name + "_wet"] >= fraction, d[name], 0.0)
 
 
 def first_two(columns):
@@ -146,7 +141,7 @@ def spread(metrics):
     """Over several runs' sensor_metrics: how many impact times are within 5 %, how many runs never
     cross the threshold, and the ranges of the impact-time and mean errors."""
     errors = [x["impact_error"] for x in metrics if np.isfinite(x["impact_error"])]
-    means = [x["mean_error"] for x in metrics]
+    means = [x["mean_error"] for x in metrics if np.isfinite(x["mean_error"])]
     return {"impact_within_5_percent": sum(1 for e in errors if abs(e) <= 0.05),
             "impact_never_crossed": len(metrics) - len(errors),
             "impact_error_range": [min(errors), max(errors)] if errors else None,
@@ -190,22 +185,19 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
             sel = (T >= ARRIVAL_T[0]) & (T <= ARRIVAL_T[1])
             for probe in P1_READINGS:
                 r[probe]["arrival_max"] = float(np.nanmax(d[probe][sel] / norm))
-            r["P1_wet_threshold"] = {str(f): sensor_metrics(T, read_wet(d, "P1", f) / norm, exp_impact, exp_mean)
+            r["P1_wet_threshold"] = {str(f): sensor_metrics(T, probe_reading(d, "P1", wet_fraction=f) / norm,
+                                                            exp_impact, exp_mean)
                                      for f in WET_FRACTIONS}
             # as `Probes/Pressure reading = membrane` reads it (the dry part of the support at 0)
-            r["P1_membrane"] = sensor_metrics(T, np.minimum(d["P1_wet"], 1.0) * d["P1"] / norm,
-                                              exp_impact, exp_mean)
+            r["P1_membrane"] = sensor_metrics(T, probe_reading(d, "P1", "membrane") / norm, exp_impact, exp_mean)
         lived = [r for r in runs if r["status"] == "ok"]
         summary = {"runs": runs, "ran_through": len(lived), "of": len(runs), "arrival_window_T": list(ARRIVAL_T)}
         for probe in P1_READINGS:
-            errors = [r[probe]["impact_error"] for r in lived]
-            summary[f"{probe}_impact_within_5_percent"] = sum(1 for e in errors if abs(e) <= 0.05)
-            summary[f"{probe}_impact_never_crossed"] = sum(1 for e in errors if not np.isfinite(e))
+            summary.update({f"{probe}_{key}": v for key, v in spread([r[probe] for r in lived]).items()})
             v = [r[probe]["arrival_max"] for r in lived]
             summary[f"{probe}_arrival_max_range"] = [min(v), max(v)] if v else None
             for key in ("impact_error", "mean_error"):
                 v = [r[probe][key] for r in lived if np.isfinite(r[probe][key])]
-                summary[f"{probe}_{key}_range"] = [min(v), max(v)] if v else None
                 summary[f"{probe}_{key}_mean"] = float(np.mean(v)) if v else None
         for f in WET_FRACTIONS:
             summary[f"P1_wet_{f}"] = spread([r["P1_wet_threshold"][str(f)] for r in lived])
@@ -328,8 +320,10 @@ def main():
         # The same flow read with `Probes/Pressure reading = membrane` (the dry part of a support
         # reads 0): for the sensor faces the run itself must read so, point by point.
         out_m = os.path.join(a.work, f"zhou_{n}_membrane")
-        run(a.build, "dambreak_zhou.prm", out_m,
-            [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0", "Probes/Pressure reading=membrane"])
+        info_m = run(a.build, "dambreak_zhou.prm", out_m,
+                     [f"SPH/Particle spacing={H_ZHOU / n}", "Time/Snapshot interval=0", "Probes/Pressure reading=membrane"])
+        if info_m["status"] != "ok":
+            raise SystemExit(f"{out_m}: the membrane run failed ({info_m['message']}); its flow is that of {out}")
         dm = probes(out_m)
         r["membrane"] = {probe: sensor_metrics(dm["t"] * np.sqrt(G / H_ZHOU), dm[probe] / norm, exp_impact, exp_mean)
                          for probe in P1_READINGS}

@@ -29,7 +29,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import case_entry, probes, refdata, run_info  # noqa: E402
+from refdata import case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
 from spectrum import amplitude_spectrum  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -485,22 +485,23 @@ def spheric10(build, threads):
     # The same runs read as dry where the water fills less than a fraction of the sensor's support
     # (what `Probes/Pressure wet fraction` does in the run, applied to the column sensor_wet).
     wet = {f: variant_ensemble(main_runs, f"the same runs read with `Probes/Pressure wet fraction = {f}` "
-                               "(dry where the water fills less of the support's fluid side)",
-                               lambda pk, f=f: {"t": pk["t"], "sensor": np.where(pk["sensor_wet"] >= f, pk["sensor"], 0.0)})
+                               "(dry where the water fills less than that share of the support outside the walls)",
+                               lambda pk, f=f: {"t": pk["t"], "sensor": probe_reading(pk, "sensor", wet_fraction=f)})
            for f in SPHERIC10_WET_FRACTIONS}
     # and read as `Probes/Pressure reading = membrane` reads them: the dry part of the support at
     # the ambient 0, so the fluid's pressure times the wetted fraction, min(sensor_wet, 1)
     membrane = variant_ensemble(main_runs, "the same runs read with `Probes/Pressure reading = membrane` (the dry "
                                 "part of the support reads 0: the fluid's pressure times min(sensor_wet, 1))",
-                                lambda pk: {"t": pk["t"], "sensor": np.minimum(pk["sensor_wet"], 1.0) * pk["sensor"]})
+                                lambda pk: {"t": pk["t"], "sensor": probe_reading(pk, "sensor", "membrane")})
     # what the membrane reading does to the Zhou dam break's impact (validate_dambreak.py's results)
     try:
         with open(os.path.join(ROOT, "docs", "validation", "dambreak", "results.json")) as f:
-            zm = json.load(f)["zhou"]
-        zhou_membrane_late = " and ".join(f"{100 * zm[n]['membrane']['P1']['impact_error']:+.0f} % at H/dp = {n}"
-                                          for n in ("50", "100"))
-    except (OSError, KeyError):
-        zhou_membrane_late = "late (run scripts/validate_dambreak.py)"
+            ze = json.load(f)["zhou_ensemble"]
+        zhou_membrane_late = "late: " + " and ".join(
+            f"within 5 % in {ze[n]['P1_membrane']['impact_within_5_percent']} of {ze[n]['of']} runs at H/dp = {n} "
+            f"(the default reading: {ze[n]['P1_impact_within_5_percent']})" for n in ("50", "100"))
+    except (OSError, KeyError, TypeError, ValueError):
+        zhou_membrane_late = "late (scripts/validate_dambreak.py --ensemble 8 gives the numbers)"
     # How wet the sensor is at each of the runs' impact peaks (the 5 ms window's mean of sensor_wet)
     wet_at_peaks = []
     for name in main_runs:
@@ -512,7 +513,7 @@ def spheric10(build, threads):
     fig, ax = plt.subplots(figsize=(10, 4))
     ax.plot(te, pe, ".", ms=2, color="0.5", label="experiment (SPHERIC 10)")
     ax.plot(p["t"], p["sensor"], lw=0.7, label="SPH (default reading: the fluid's pressure)")
-    ax.plot(p["t"], np.minimum(p["sensor_wet"], 1.0) * p["sensor"], lw=0.7, alpha=0.8,
+    ax.plot(p["t"], probe_reading(p, "sensor", "membrane"), lw=0.7, alpha=0.8,
             label="the same run, read as Probes/Pressure reading = membrane")
     for q in peaks:
         ax.plot(q["t_exp"], q["p_exp"], "kv")
@@ -549,7 +550,7 @@ def spheric10(build, threads):
                  "dry sensor at 3.77 s and read 62 kPa (16 kPa over 5 ms), 0.27 s before the second impact, which "
                  "itself came at 4.039 s (-0.7 %). Such spikes are a limit of the point probe: it extrapolates the "
                  "pressure of whatever fluid lies within the kernel support, however little. Each run writes the "
-                 "sensor's wetted fraction, the share of the support's fluid side that the water fills (column "
+                 "sensor's wetted fraction, the share of the kernel support outside the walls that the water fills (column "
                  f"`sensor_wet`, `Probes/Write wetted fraction`; 1 under water, {p['sensor_wet'][0]:.2f} at rest, the sensor being at "
                  f"the still-water level). At the {len(wet_at_peaks)} peaks it is {np.median(wet_at_peaks):.2f} in median, "
                  f"and below 0.1 at {sum(1 for w in wet_at_peaks if w < 0.1)} of them: many peaks are read from splash or the "
@@ -563,10 +564,10 @@ def spheric10(build, threads):
                  f"30 %, but {sum(1 for e in membrane['all_times'] if abs(e) >= 0.05)} of its {len(membrane['all_times'])} "
                  "impact times are more than 5 % off: in those runs a later reading of water that covers the sensor "
                  "is larger than the impact's, whose jet covers it only in part. On the Zhou dam break the same "
-                 f"reading puts the sensor-centre impact late, {zhou_membrane_late} (docs/validation/dambreak). So the "
+                 f"reading puts the sensor-centre impact {zhou_membrane_late} (docs/validation/dambreak). So the "
                  "verdict on the 30 % turns on how a probe reads a support the water fills in part, and no one "
                  "reading meets every pressure criterion of the two cases: the issue's probe (the default) meets "
-                 "the impact times, not the magnitudes. "
+                 f"the impact times in most runs ({times_ok} of {len(main['all_times'])} here), not the magnitudes. "
                  f"With c0 doubled to {2 * c0:.1f} m/s ({np.mean(doubled['steps']) / run_info(out)['steps']:.1f} times the steps, "
                  + ("no step capped" if max(doubled["capped"]) == 0 else f"at most {max(doubled['capped'])} steps capped per run")
                  + f") {len(dv)} runs give "

@@ -113,19 +113,18 @@ struct SphConfig
   double motion_horizon = 0;
 
   std::vector<ProbeSpec> probes;
-  /// A pressure probe (and a force segment's points) reads 0, dry, unless the fluid volume within
-  /// the kernel support, sum V_j W_ij, reaches this fraction of its value at a point on a flat wall
-  /// wetted to well above the support (1/2: the fluid fills half the support). 0: the probe reads
-  /// whatever fluid lies within the support, however little.
+  /// A pressure probe (and a force segment's points) reads 0, dry, unless its wetted fraction,
+  /// the share of the kernel support outside the walls that the fluid fills
+  /// (DeltaSphScheme::pressure_at), reaches this. 0: the probe reads whatever fluid lies within
+  /// the support, however little.
   double probe_wet_fraction = 0;
   /// What the part of a pressure probe's support that no fluid fills contributes: `fluid`, the
   /// fluid's pressure extrapolated over it (the kernel sum normalised by the fluid's sum W, after
   /// Oger et al. 2006); `membrane`, the ambient 0, as on the dry part of a sensor membrane (the
-  /// reading is the fluid's times the wetted fraction 2 sum V_j W_ij, at most 1).
+  /// reading is the fluid's times the wetted fraction, at most 1: DeltaSphScheme::pressure_at).
   enum class PressureReading { fluid, membrane } probe_reading = PressureReading::fluid;
-  /// Write, next to each pressure probe, the fraction of its support's fluid side that the fluid
-  /// fills (column NAME_wet; a sensor face averages its points), to tell a wetted sensor from one
-  /// that a splash touches.
+  /// Write, next to each pressure probe, its wetted fraction (column NAME_wet; a sensor face
+  /// averages its points), to tell a wetted sensor from one that a splash touches.
   bool probe_write_wetted = false;
 
   // Failure detection

@@ -342,23 +342,32 @@ std::size_t DeltaSphScheme::continuity(ParticleSet &ps, const CellGrid &grid) co
 }
 
 bool DeltaSphScheme::pressure_at(const ParticleSet &ps, const CellGrid &grid, double x, double z,
-                                 double ax, double az, double &p, double min_volume_sum,
-                                 double *volume_sum) const
+                                 double ax, double az, double &p, double min_wetted,
+                                 double *wetted) const
 {
-  const bool want_volume = min_volume_sum > 0.0 || volume_sum; // the default does no extra work
+  const bool want_wetted = min_wetted > 0.0 || wetted; // the default does no extra work
   return with_kernel(config_.kernel, h_, [&](const auto &K) {
-    double sw = 0, spw = 0, srx = 0, srz = 0, svw = 0;
+    double sw = 0, spw = 0, srx = 0, srz = 0, svw = 0, svw_wall = 0;
     grid.for_each_near(ps.x, ps.z, x, z, K.radius, [&](std::uint32_t j, double dx, double dz, double r2) {
-      if (ps.kind[j] != ParticleKind::fluid) return;
+      if (ps.kind[j] != ParticleKind::fluid)
+        {
+          // a dummy wall particle's volume is its lattice cell, mass / rho0 (ghosts mirror fluid)
+          if (want_wetted && ps.ghost_of[j] < 0) svw_wall += ps.mass[j] / config_.rho0 * K.W(std::sqrt(r2));
+          return;
+        }
       const double W = K.W(std::sqrt(r2));
       sw += W;
-      if (want_volume) svw += ps.mass[j] / ps.rho[j] * W;
+      if (want_wetted) svw += ps.mass[j] / ps.rho[j] * W;
       spw += ps.p[j] * W;
       srx += ps.rho[j] * dx * W;
       srz += ps.rho[j] * dz * W;
     });
-    if (volume_sum) *volume_sum = svw;
-    if (sw <= 0.0 || svw < min_volume_sum) { p = 0.0; return false; }
+    // The kernel sums to 1 over a covered support: what the walls do not take, the fluid fills.
+    // Ghost walls have no particles of their own: there the wall is taken as flat (half the support).
+    const bool walls_counted = config_.wall_model == WallModel::dummy || svw_wall > 0.0;
+    const double phi = walls_counted ? svw / std::max(1.0 - svw_wall, 1e-6) : 2.0 * svw;
+    if (wetted) *wetted = phi;
+    if (sw <= 0.0 || phi < min_wetted) { p = 0.0; return false; }
     p = (spw - ax * srx + (-config_.gravity - az) * srz) / sw;
     return true;
   });

@@ -52,12 +52,14 @@ public:
 
   /// Pressure at a point (a wall probe), extrapolated from the fluid exactly as for a wall
   /// particle (Adami et al. 2012), with (ax, az) the acceleration of the wall the probe sits on.
-  /// Returns false, with p = 0, if no fluid particle lies within the kernel support or the fluid
-  /// volume there, sum V_j W_ij, is below min_volume_sum (a dry point). If volume_sum is given,
-  /// it receives that sum.
+  /// Returns false, with p = 0, if no fluid particle lies within the kernel support or its wetted
+  /// fraction (below) is below min_wetted (a dry point). If wetted is given, it receives that
+  /// fraction: the share of the support outside the walls that the fluid fills,
+  /// sum_fluid V_j W_ij / (1 - sum_wall V_j W_ij), 1 when covered (at a flat wall and in a corner
+  /// alike; in the open fluid too), 0 dry. Ghost walls have no wall particles of their own: at
+  /// them the wall is taken as flat, 2 sum_fluid V_j W_ij.
   bool pressure_at(const ParticleSet &ps, const CellGrid &grid, double x, double z, double ax,
-                   double az, double &p, double min_volume_sum = 0.0,
-                   double *volume_sum = nullptr) const;
+                   double az, double &p, double min_wetted = 0.0, double *wetted = nullptr) const;
 
 private:
   SphConfig config_;

@@ -963,16 +963,15 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
 
 double Simulation::pressure_at(ProbeFrame frame, double px, double pz, double *wetted) const
 {
-  double x, z, ax, az, p = 0, volume_sum = 0;
+  double x, z, ax, az, p = 0, phi = 0;
   frame_point(frame, px, pz, x, z);
   frame_acceleration(frame, x, z, ax, az);
   const bool membrane = config_.probe_reading == SphConfig::PressureReading::membrane;
-  // A flat wall wetted well above the kernel support has sum V_j W_ij = 1/2 at its face.
-  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p, 0.5 * config_.probe_wet_fraction,
-                      wetted || membrane ? &volume_sum : nullptr);
-  if (wetted) *wetted = 2 * volume_sum;
+  scheme_.pressure_at(ps_, grid_, x, z, ax, az, p, config_.probe_wet_fraction,
+                      wetted || membrane ? &phi : nullptr);
+  if (wetted) *wetted = phi;
   // The dry part of a membrane feels the ambient 0: the reading is the wetted part's share.
-  if (membrane) p *= std::min(2 * volume_sum, 1.0);
+  if (membrane) p *= std::min(phi, 1.0);
   return p;
 }
 

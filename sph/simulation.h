@@ -74,8 +74,8 @@ public:
   /// kernel-summed fluid volume fraction is 1/2), or NaN if there is no fluid in that column.
   double surface_elevation(double x, ProbeFrame frame = ProbeFrame::tank) const;
   /// Pressure at a point of the frame, extrapolated to it as for a wall particle.
-  /// If wetted is given, it receives the fraction of the support's fluid side that the fluid
-  /// fills, 2 sum V_j W_ij (1 on a flat wall wetted well above the support, 0 dry).
+  /// If wetted is given, it receives the share of the support outside the walls that the fluid
+  /// fills (DeltaSphScheme::pressure_at; 1 covered, 0 dry).
   double pressure_at(ProbeFrame frame, double x, double z, double *wetted = nullptr) const;
   /// Force per unit width the fluid exerts on the wall segment (x0, z0)-(x1, z1) of the frame,
   /// the fluid on the left of the direction of travel.

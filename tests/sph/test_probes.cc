@@ -53,6 +53,8 @@ TEST(PressureProbes, WettedFractionColumnTellsAWettedSensorFromASplash)
   c.probes.back().segment = true;
   c.probes.back().x1 = 1.5;
   c.probes.back().z1 = 0.0;
+  // in the bottom-left corner: the walls take three quarters of the support there
+  c.probes.push_back({"corner", ProbeType::pressure, 0.0, 0.02});
   Simulation with(c), without(tank_with_a_lone_particle(0.0));
   const auto names = with.probe_names();
   ASSERT_GE(names.size(), 6u);
@@ -65,13 +67,14 @@ TEST(PressureProbes, WettedFractionColumnTellsAWettedSensorFromASplash)
   // The column only adds output: the readings are those without it, bit for bit.
   EXPECT_EQ(v[0], v0[0]);
   EXPECT_EQ(v[2], v0[1]);
-  // On a wall face under water the fluid fills the support's fluid half, 2 sum V_j W = 1 to the
-  // kernel's lattice-sum error (the wall's own dummy particles are not counted), on the bottom face
-  // as on the side wall.
-  EXPECT_NEAR(v[1], 1.0, 0.05);
-  EXPECT_NEAR(v[5], 1.0, 0.05);
-  // The lone particle, 1.5 dp from the face, fills a small part of it: below the 1/2 that the
-  // threshold of the test above takes for wet, and above 0.
+  // Under water the fluid fills what the walls leave of the support: 1 to the kernel's lattice-sum
+  // error, on the bottom face as on the side wall and in the corner.
+  EXPECT_EQ(names[7], "corner_wet");
+  EXPECT_NEAR(v[1], 1.0, 2e-3);
+  EXPECT_NEAR(v[5], 1.0, 2e-3);
+  EXPECT_NEAR(v[7], 1.0, 2e-3);
+  // The lone particle, 1.5 dp from the face, fills a small part of the support: below the 1/2
+  // that the threshold of the test above takes for wet, and above 0.
   EXPECT_GT(v[3], 0.0);
   EXPECT_LT(v[3], 0.25);
 }
@@ -90,4 +93,23 @@ TEST(PressureProbes, MembraneReadingIsTheFluidsTimesTheWettedFraction)
   // The lone splash particle covers a small part of the support: the dry rest reads 0.
   EXPECT_DOUBLE_EQ(vm[1], vf[2] * vf[3]);
   EXPECT_LT(std::abs(vm[1]), 0.25 * std::abs(vf[2]));
+}
+
+TEST(PressureProbes, MembraneForceOnAWallUnderWaterDownIntoTheCornerIsTheFluids)
+{
+  // The left wall's lower half, walked down into the corner with the bottom (the fluid on the left
+  // of the direction of travel): its points near the corner see the bottom's dummy particles too.
+  SphConfig fluid = tank_with_a_lone_particle(0.0);
+  fluid.probes = {{"wall", ProbeType::force, 0.0, 0.5}};
+  fluid.probes[0].x1 = 0.0;
+  fluid.probes[0].z1 = 0.0;
+  fluid.probes[0].segment = true;
+  SphConfig membrane = fluid;
+  membrane.probe_reading = SphConfig::PressureReading::membrane;
+  Simulation f(fluid), m(membrane);
+  const double fx = f.probe_values()[0], mx = m.probe_values()[0];
+  // Hydrostatic load of the lower half metre of 1 m of water, rho g (1 - 0.25) 0.5 per unit
+  // width, pushing the left wall to -x.
+  EXPECT_NEAR(-fx / (1000.0 * 9.81 * 0.375), 1.0, 0.03);
+  EXPECT_NEAR(mx / fx, 1.0, 2e-3);
 }
