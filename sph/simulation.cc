@@ -934,13 +934,25 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
       collect(0, ps_.size());
     if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
     // Sorted by position along the gauge, so that each level sums only over the particles within
-    // R of it along the gauge (a column may hold a thousand particles, a level a few dozen).
-    std::sort(col.begin(), col.end());
+    // R of it along the gauge (a column may hold a thousand particles, a level a few dozen). The
+    // march below starts at the top and usually stops within a few R of it, so only the top of
+    // the column is sorted at first; the rest only if the march goes deeper. A level's sum takes
+    // the same particles in the same order either way, so the reading does not depend on it.
+    const double top = smax - 4 * K.radius;
+    auto sorted_end = std::partition(col.begin(), col.end(), [&](const auto &a) { return a.first >= top; });
+    std::sort(col.begin(), sorted_end);
+    double sorted_down_to = top; // levels whose window lies above this are summed exactly
     auto fraction = [&](double s) {
+      if (s - K.radius < sorted_down_to && sorted_end != col.end())
+        {
+          std::sort(col.begin(), col.end());
+          sorted_end = col.end();
+          sorted_down_to = -std::numeric_limits<double>::infinity();
+        }
       const double qx = bx + s * ex, qz = bz + s * ez;
       double f = 0;
-      auto k = std::lower_bound(col.begin(), col.end(), std::make_pair(s - K.radius, std::uint32_t(0)));
-      for (; k != col.end() && k->first < s + K.radius; ++k)
+      auto k = std::lower_bound(col.begin(), sorted_end, std::make_pair(s - K.radius, std::uint32_t(0)));
+      for (; k != sorted_end && k->first < s + K.radius; ++k)
         {
           const std::uint32_t j = k->second;
           const double dx = qx - ps_.x[j], dz = qz - ps_.z[j], r2 = dx * dx + dz * dz;
