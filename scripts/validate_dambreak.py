@@ -139,13 +139,15 @@ def save_time_panels(fig, bottom, xlim, path):
 
 def spread(metrics):
     """Over several runs' sensor_metrics: how many impact times are within 5 %, how many runs never
-    cross the threshold, and the ranges of the impact-time and mean errors."""
+    cross the threshold, and the ranges and means of the impact-time and mean errors."""
     errors = [x["impact_error"] for x in metrics if np.isfinite(x["impact_error"])]
     means = [x["mean_error"] for x in metrics if np.isfinite(x["mean_error"])]
     return {"impact_within_5_percent": sum(1 for e in errors if abs(e) <= 0.05),
             "impact_never_crossed": len(metrics) - len(errors),
             "impact_error_range": [min(errors), max(errors)] if errors else None,
-            "mean_error_range": [min(means), max(means)] if means else None}
+            "mean_error_range": [min(means), max(means)] if means else None,
+            "impact_error_mean": float(np.mean(errors)) if errors else None,
+            "mean_error_mean": float(np.mean(means)) if means else None}
 
 
 def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
@@ -196,9 +198,6 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
             summary.update({f"{probe}_{key}": v for key, v in spread([r[probe] for r in lived]).items()})
             v = [r[probe]["arrival_max"] for r in lived]
             summary[f"{probe}_arrival_max_range"] = [min(v), max(v)] if v else None
-            for key in ("impact_error", "mean_error"):
-                v = [r[probe][key] for r in lived if np.isfinite(r[probe][key])]
-                summary[f"{probe}_{key}_mean"] = float(np.mean(v)) if v else None
         for f in WET_FRACTIONS:
             summary[f"P1_wet_{f}"] = spread([r["P1_wet_threshold"][str(f)] for r in lived])
         summary["P1_membrane"] = spread([r["P1_membrane"] for r in lived])

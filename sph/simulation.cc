@@ -1044,7 +1044,7 @@ std::vector<std::string> Simulation::probe_names() const
     else
       {
         names.push_back(p.name);
-        if (p.type == ProbeType::pressure && config_.probe_write_wetted) names.push_back(p.name + "_wet");
+        if (writes_wetted(p)) names.push_back(p.name + "_wet");
       }
   for (const char *s : {"mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed"})
     names.emplace_back(s);
@@ -1059,14 +1059,10 @@ std::vector<double> Simulation::probe_values() const
   const std::size_t np = config_.probes.size();
   std::vector<std::size_t> column(np);
   std::size_t nv = 0;
-  const auto width = [&](const ProbeSpec &p) -> std::size_t {
-    if (p.type == ProbeType::force) return 2;
-    return p.type == ProbeType::pressure && config_.probe_write_wetted ? 2 : 1;
-  };
   for (std::size_t k = 0; k < np; ++k)
     {
       column[k] = nv;
-      nv += width(config_.probes[k]);
+      nv += config_.probes[k].type == ProbeType::force || writes_wetted(config_.probes[k]) ? 2 : 1;
     }
   std::vector<double> v(nv);
 #pragma omp parallel for schedule(dynamic, 1)
@@ -1079,16 +1075,17 @@ std::vector<double> Simulation::probe_values() const
           case ProbeType::pressure: {
             // A sensor face is sampled at 11 points along it and averaged.
             const int n = p.segment ? 11 : 1;
+            const bool wetted = writes_wetted(p);
             double sum = 0, wet_sum = 0, wet = 0;
             for (int q = 0; q < n; ++q)
               {
                 const double s = n > 1 ? double(q) / (n - 1) : 0.0;
                 sum += pressure_at(p.frame, p.x + s * (p.x1 - p.x), p.z + s * (p.z1 - p.z),
-                                   config_.probe_write_wetted ? &wet : nullptr);
+                                   wetted ? &wet : nullptr);
                 wet_sum += wet;
               }
             out[0] = sum / n;
-            if (config_.probe_write_wetted) out[1] = wet_sum / n;
+            if (wetted) out[1] = wet_sum / n;
             break;
           }
           case ProbeType::gauge: out[0] = surface_elevation(p.x, p.frame); break;

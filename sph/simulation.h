@@ -95,6 +95,11 @@ public:
   double front_position() const;
 
 private:
+  /// Whether probe p is followed by its wetted-fraction column (Probes/Write wetted fraction).
+  bool writes_wetted(const ProbeSpec &p) const
+  {
+    return p.type == ProbeType::pressure && config_.probe_write_wetted;
+  }
   void rebuild_neighbours();
   void ensure_neighbours(double dt);
   double stable_time_step();
