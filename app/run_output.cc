@@ -2,6 +2,7 @@
 
 #include "app/case_file.h"
 
+#include <charconv>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
@@ -69,14 +70,34 @@ void RunOutput::open_probes(const std::vector<std::string> &names)
 
 void RunOutput::write_probes(double t, const std::vector<double> &values)
 {
-  probes_ << std::setprecision(10) << t;
-  for (double v : values) probes_ << ',' << std::setprecision(10) << v;
-  probes_ << '\n';
-  probes_.flush();
+  // The row is formatted in a buffer with std::to_chars, which writes what the stream's
+  // setprecision(10) wrote (printf's %.10g) without the stream's per-number locale work.
+  row_.resize(24 * (values.size() + 1));
+  char *p = row_.data(), *const end = p + row_.size();
+  auto put = [&](double v) { p = std::to_chars(p, end, v, std::chars_format::general, 10).ptr; };
+  put(t);
+  for (double v : values)
+    {
+      *p++ = ',';
+      put(v);
+    }
+  *p++ = '\n';
+  probes_.write(row_.data(), p - row_.data());
+  // Flushed once a second rather than at every row: a run that probes every step wrote a row per
+  // step, and the write per row cost 3 % of its time (docs/performance.md). write_run_json, which
+  // ends every run, flushes the rest.
+  const auto now = std::chrono::steady_clock::now();
+  if (now - probes_flushed_ >= std::chrono::seconds(1))
+    {
+      probes_.flush();
+      probes_flushed_ = now;
+    }
 }
 
 void RunOutput::write_run_json(const nlohmann::json &j)
 {
+  // run.json tells how far a run got: probes.csv holds every row up to then.
+  if (probes_.is_open()) probes_.flush();
   const fs::path target = fs::path(dir_) / "run.json", tmp = fs::path(dir_) / "run.json.tmp";
   {
     std::ofstream out(tmp);

@@ -1,5 +1,6 @@
 // The output folder of a run: run.json, probes.csv, log.txt and snapshots/ with particles.xdmf.
-// Every file is flushed as it is written, so a run that stops leaves readable output.
+// The files are flushed as they are written (probes.csv at least once a second, and whenever
+// run.json is written), so a run that stops leaves readable output.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -26,6 +27,7 @@ public:
 
   /// Starts probes.csv with the header "t,<names...>".
   void open_probes(const std::vector<std::string> &names);
+  /// Appends a row; flushed at most a second after it is written.
   void write_probes(double t, const std::vector<double> &values);
 
   /// Writes run.json atomically (temporary file + rename).
@@ -34,6 +36,8 @@ public:
 private:
   std::string dir_;
   std::ofstream log_, probes_;
+  std::vector<char> row_; // one row of probes.csv, formatted
+  std::chrono::steady_clock::time_point probes_flushed_{};
   bool echo_ = true;
 };
 

@@ -20,18 +20,6 @@ void CellGrid::setup(const Box &box, double radius, int reach)
   start_.assign(static_cast<std::size_t>(nx_) * nz_ + 1, 0);
 }
 
-int CellGrid::cell_x(double x) const
-{
-  const int c = static_cast<int>(std::floor((x - box_.xmin) * inv_cs_));
-  return c < 0 ? 0 : (c >= nx_ ? nx_ - 1 : c);
-}
-
-int CellGrid::cell_z(double z) const
-{
-  const int c = static_cast<int>(std::floor((z - box_.zmin) * inv_cs_));
-  return c < 0 ? 0 : (c >= nz_ ? nz_ - 1 : c);
-}
-
 std::size_t CellGrid::sort(const std::vector<double> &x, const std::vector<double> &z,
                            std::vector<std::uint32_t> &perm)
 {

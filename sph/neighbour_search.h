@@ -20,7 +20,10 @@
 #include "sph/particles.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <utility>
 #include <vector>
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
@@ -63,18 +66,46 @@ public:
     for (int iz = iz0; iz <= iz1; ++iz) f(begin(ix0, iz), end(ix1, iz));
   }
 
-  /// Calls f(begin, end) for the index ranges (one per row of cells) that hold every particle
-  /// with x0 <= x <= x1 now: the cells over [x0, x1] and one more on each side, since a particle
-  /// moves less than a cell between sorts.
-  template <class F>
-  void for_each_in_columns(double x0, double x1, F &&f) const
+  /// The index range of row iz (cells [ix0, ix1] of it, contiguous) that holds every particle of
+  /// that row now within horizontal distance `half_width` of the line x = x0 + slope (z - z0):
+  /// a particle moves less than a cell between sorts (skin R against cells of R (1 + skin)/reach),
+  /// so the row's particles lie within one cell of it, and their cells at the sort within one
+  /// cell of where they are. The edge rows also hold the particles clamped into them from beyond
+  /// the box, at any height: there a tilted line takes the whole row.
+  std::pair<std::uint32_t, std::uint32_t> row_range_along_line(int iz, double x0, double z0, double slope,
+                                                               double half_width) const
   {
-    const int ix0 = std::max(cell_x(x0) - 1, 0), ix1 = std::min(cell_x(x1) + 1, nx_ - 1);
-    for (int iz = 0; iz < nz_; ++iz) f(begin(ix0, iz), end(ix1, iz));
+    int ix0 = 0, ix1 = nx_ - 1;
+    if (slope == 0.0 || (iz > 0 && iz < nz_ - 1))
+      {
+        const double za = box_.zmin + (iz - 1) * cs_, zb = box_.zmin + (iz + 2) * cs_;
+        const double xa = x0 + slope * (za - z0), xb = x0 + slope * (zb - z0);
+        ix0 = std::max(cell_x(std::min(xa, xb) - half_width) - 1, 0);
+        ix1 = std::min(cell_x(std::max(xa, xb) + half_width) + 1, nx_ - 1);
+      }
+    return {begin(ix0, iz), end(ix1, iz)};
+  }
+  /// Every particle sorted into a row below iz is now lower than this: -infinity for iz = 0, and
+  /// +infinity above the top row, which holds the particles clamped into it from above the box.
+  double below_row(int iz) const
+  {
+    if (iz <= 0) return -std::numeric_limits<double>::infinity();
+    if (iz >= nz_) return std::numeric_limits<double>::infinity();
+    return box_.zmin + (iz + 1) * cs_;
   }
 
-  int cell_x(double x) const;
-  int cell_z(double z) const;
+  /// The cell column and row of a point, clamped into the grid (inline: the sweeps and the probes
+  /// call them for every particle and sample point).
+  int cell_x(double x) const
+  {
+    const int c = static_cast<int>(std::floor((x - box_.xmin) * inv_cs_));
+    return c < 0 ? 0 : (c >= nx_ ? nx_ - 1 : c);
+  }
+  int cell_z(double z) const
+  {
+    const int c = static_cast<int>(std::floor((z - box_.zmin) * inv_cs_));
+    return c < 0 ? 0 : (c >= nz_ ? nz_ - 1 : c);
+  }
   int nx() const { return nx_; }
   int nz() const { return nz_; }
   double cell_size() const { return cs_; }

@@ -911,8 +911,20 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
     frame_point(frame, x, 0.0, bx, bz);
     frame_point(frame, x, 1.0, tx, tz);
     const double ex = tx - bx, ez = tz - bz; // unit vector along the gauge
-    // Fluid particles within the support of the line, with their position along it.
-    std::vector<std::pair<double, std::uint32_t>> col;
+    // Fluid particles within the support of the line, with their position along it, collected
+    // row by row of the grid from the top down: the march below starts at the top and usually
+    // stops within a few R of it, so the rows deeper than 4 R below the highest particle are
+    // collected only if the march goes deeper. A level's sum takes the same particles in the
+    // same order either way (sorted by position along the gauge), so the reading does not depend
+    // on how deep the rows were collected. A line tilted past 60 degrees from the vertical (no
+    // gauge) scans every particle.
+    struct Member
+    {
+      double along, across2, vol; // position along the gauge, squared distance from it, V_j
+      std::uint32_t j;
+      bool operator<(const Member &o) const { return along < o.along || (along == o.along && j < o.j); }
+    };
+    std::vector<Member> col;
     double smax = -std::numeric_limits<double>::infinity(), smin = -smax;
     auto collect = [&](std::size_t lo, std::size_t hi) {
       for (std::size_t j = lo; j < hi; ++j)
@@ -921,49 +933,88 @@ double Simulation::surface_elevation(double x, ProbeFrame frame) const
           const double rx = ps_.x[j] - bx, rz = ps_.z[j] - bz;
           const double along = rx * ex + rz * ez, across = rx * ez - rz * ex;
           if (std::abs(across) >= K.radius) continue;
-          col.emplace_back(along, static_cast<std::uint32_t>(j));
+          col.push_back({along, across * across, ps_.mass[j] / ps_.rho[j], static_cast<std::uint32_t>(j)});
           smax = std::max(smax, along);
           smin = std::min(smin, along);
         }
     };
-    // A vertical gauge reads only the grid's columns of cells around it; a tilted one (rolling
-    // tank) scans all particles.
-    if (ex == 0.0)
-      grid_.for_each_in_columns(bx - K.radius, bx + K.radius, collect);
+    const bool by_rows = ez > 0.5;
+    int next_row = grid_.nz() - 1; // the highest row not collected yet
+    // Every particle not collected yet lies below this position along the gauge.
+    auto uncollected_below = [&] {
+      if (next_row < 0) return -std::numeric_limits<double>::infinity();
+      // Along = (rz + across ex)/ez with |across| < R, and rz below the rows' bound.
+      return (grid_.below_row(next_row + 1) - bz + K.radius * std::abs(ex)) / ez;
+    };
+    auto collect_next_row = [&] {
+      const auto [lo, hi] = grid_.row_range_along_line(next_row--, bx, bz, ex / ez, K.radius / ez);
+      collect(lo, hi);
+    };
+    auto collect_rows_down_to = [&](double along_min) {
+      while (next_row >= 0 && uncollected_below() > along_min) collect_next_row();
+    };
+    if (by_rows)
+      {
+        // Down to the first fluid, then to 4 R below the highest particle.
+        while (next_row >= 0 && col.empty()) collect_next_row();
+        if (!col.empty()) collect_rows_down_to(smax - 4 * K.radius);
+      }
     else
-      collect(0, ps_.size());
+      {
+        collect(0, ps_.size());
+        next_row = -1;
+      }
     if (col.empty()) return std::numeric_limits<double>::quiet_NaN();
     // Sorted by position along the gauge, so that each level sums only over the particles within
-    // R of it along the gauge (a column may hold a thousand particles, a level a few dozen). The
-    // march below starts at the top and usually stops within a few R of it, so only the top of
-    // the column is sorted at first; the rest only if the march goes deeper. A level's sum takes
-    // the same particles in the same order either way, so the reading does not depend on it.
+    // R of it along the gauge (a column may hold a thousand particles, a level a few dozen); the
+    // top of the column first, the rest (collected then) only if the march goes deeper.
     const double top = smax - 4 * K.radius;
-    auto sorted_end = std::partition(col.begin(), col.end(), [&](const auto &a) { return a.first >= top; });
+    auto sorted_end = std::partition(col.begin(), col.end(), [&](const Member &a) { return a.along >= top; });
     std::sort(col.begin(), sorted_end);
+    // The sorted members as arrays, for the vector loop of a level's sum.
+    std::vector<double> along, across2, vol;
+    auto unpack = [&] {
+      const std::size_t m = static_cast<std::size_t>(sorted_end - col.begin());
+      along.resize(m);
+      across2.resize(m);
+      vol.resize(m);
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          along[k] = col[k].along;
+          across2[k] = col[k].across2;
+          vol[k] = col[k].vol;
+        }
+    };
+    unpack();
     double sorted_down_to = top; // levels whose window lies above this are summed exactly
     auto fraction = [&](double s) {
-      if (s - K.radius < sorted_down_to && sorted_end != col.end())
+      if (s - K.radius < sorted_down_to && (sorted_end != col.end() || next_row >= 0))
         {
+          collect_rows_down_to(-std::numeric_limits<double>::infinity());
           std::sort(col.begin(), col.end());
           sorted_end = col.end();
+          unpack();
           sorted_down_to = -std::numeric_limits<double>::infinity();
         }
-      const double qx = bx + s * ex, qz = bz + s * ez;
+      // The members within R of the level along the gauge; of them, those within R of it.
+      const std::size_t k0 = static_cast<std::size_t>(std::lower_bound(along.begin(), along.end(), s - K.radius) - along.begin());
+      const std::size_t k1 = static_cast<std::size_t>(std::lower_bound(along.begin() + k0, along.end(), s + K.radius) - along.begin());
+      const double R2 = K.radius * K.radius;
       double f = 0;
-      auto k = std::lower_bound(col.begin(), sorted_end, std::make_pair(s - K.radius, std::uint32_t(0)));
-      for (; k != sorted_end && k->first < s + K.radius; ++k)
+#pragma omp simd reduction(+ : f)
+      for (std::size_t k = k0; k < k1; ++k)
         {
-          const std::uint32_t j = k->second;
-          const double dx = qx - ps_.x[j], dz = qz - ps_.z[j], r2 = dx * dx + dz * dz;
-          if (r2 < K.radius * K.radius) f += ps_.mass[j] / ps_.rho[j] * K.W(std::sqrt(r2));
+          const double ds = s - along[k], r2 = ds * ds + across2[k];
+          f += r2 < R2 ? vol[k] * K.W_in(std::sqrt(r2)) : 0.0;
         }
       return f;
     };
     // March down from above the highest particle until the volume fraction reaches 1/2.
     const double step = 0.25 * config_.dp;
+    // Until every row is in, smin is that of the rows collected: the march goes on regardless
+    // (the first level below the top's window collects the rest).
     double s = smax + K.radius, fprev = fraction(s);
-    for (; s > smin - K.radius; s -= step)
+    for (; s > (next_row >= 0 ? -std::numeric_limits<double>::infinity() : smin) - K.radius; s -= step)
       {
         const double f = fraction(s - step);
         if (f >= 0.5) return s - (0.5 - fprev) / (f - fprev) * step;
