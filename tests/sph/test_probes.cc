@@ -2,6 +2,7 @@
 // wall under water reads the same with and without it, and a probe that sees only a lone splash
 // particle reads that particle's pressure without it and 0 (dry) with it. Checked on the initial
 // state of a tank at rest (the probes extrapolate as for a wall particle, Adami et al. 2012).
+// Water-level gauges: the still-water level, a splash droplet high above the water, a dry column.
 #include "sph/simulation.h"
 
 #include <gtest/gtest.h>
@@ -112,4 +113,46 @@ TEST(PressureProbes, MembraneForceOnAWallUnderWaterDownIntoTheCornerIsTheFluids)
   // width, pushing the left wall to -x.
   EXPECT_NEAR(-fx / (1000.0 * 9.81 * 0.375), 1.0, 0.03);
   EXPECT_NEAR(mx / fx, 1.0, 2e-3);
+}
+
+namespace {
+/// Still water 1 m deep in a tank 2 m long and 3 m tall (dp = 0.05), water-level gauges over it
+/// and one over the dry right end; with `droplet`, one particle 1.5 m above the surface right over
+/// the middle gauge, more than 5 R above the water (R = 2h = 0.2 m here), so that the gauge's first
+/// collection of its column stops above the water and its march must collect the rest.
+SphConfig still_water_with_gauges(bool droplet)
+{
+  SphConfig c;
+  c.dp = 0.05;
+  c.tank_length = 2.0;
+  c.tank_height = 3.0;
+  c.fluid_blocks = {{0, 0, 1.6, 1.0}};
+  if (droplet) c.fluid_blocks.push_back({0.975, 2.475, 1.025, 2.525});
+  c.sound_speed = 10 * std::sqrt(9.81 * 1.0);
+  c.shifting = false;
+  c.probes = {{"left", ProbeType::gauge, 0.3, 0.0},
+              {"middle", ProbeType::gauge, 1.0, 0.0},
+              {"over_the_dry_end", ProbeType::gauge, 1.85, 0.0}};
+  return c;
+}
+} // namespace
+
+TEST(WaterLevelGauges, ReadTheStillWaterLevelAndLookPastASplashDroplet)
+{
+  Simulation still(still_water_with_gauges(false)), splashed(still_water_with_gauges(true));
+  ASSERT_EQ(splashed.particles().size(), still.particles().size() + 1);
+  const auto v = still.probe_values(), w = splashed.probe_values();
+  // The level where the water fills half of the kernel support: the still-water surface, the
+  // top of the particles' volumes (the top row sits at 1 - dp/2).
+  EXPECT_NEAR(v[0], 1.0, 0.1 * 0.05);
+  EXPECT_NEAR(v[1], 1.0, 0.1 * 0.05);
+  // A lone droplet fills less than half of the support: the gauge under it marches on down to the
+  // water and reads its level. Its march starts above the droplet, so its levels (dp/4 apart) are
+  // not those of the still water's march, and the interpolation between the two levels around
+  // the crossing differs by far less than a hundredth of dp. The other gauge does not see it.
+  EXPECT_NEAR(w[1], v[1], 0.01 * 0.05);
+  EXPECT_EQ(w[0], v[0]);
+  // No water under a gauge: no level (NaN, an empty cell in probes.csv's reader).
+  EXPECT_TRUE(std::isnan(v[2]));
+  EXPECT_TRUE(std::isnan(w[2]));
 }
