@@ -12,7 +12,7 @@ target_include_directories(hyflume_caseio PUBLIC ${HYFLUME_SOURCE_DIR})
 target_link_libraries(hyflume_caseio PUBLIC hyflume_sph hyflume_fnpt nlohmann_json::nlohmann_json PRIVATE csv)
 hyflume_use_dealii(hyflume_caseio)
 
-add_library(hyflume_runtime STATIC run_output.cc snapshot_writer.cc progress.cc sph_runner.cc fnpt_runner.cc run_case.cc
+add_library(hyflume_runtime STATIC run_output.cc snapshot_writer.cc checkpoint.cc progress.cc sph_runner.cc fnpt_runner.cc run_case.cc
             ${CMAKE_CURRENT_BINARY_DIR}/version.cc)
 add_dependencies(hyflume_runtime hyflume_version_stamp)
 target_include_directories(hyflume_runtime PUBLIC ${HYFLUME_SOURCE_DIR} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${MPI_C_INCLUDE_DIRS})

@@ -87,6 +87,9 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
 {
   // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
   // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
+  if (opt.resume)
+    throw InputError("case file '" + cf.path() + "': --resume continues SPH runs only (Case/Solver is " +
+                     cf.settings().solver + ")");
   if (opt.threads > 0) fnpt::set_thread_limit(opt.threads);
   const RunSettings &rs = cf.settings();
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());

@@ -68,6 +68,10 @@ int main(int argc, char **argv)
   run->add_option("case", case_path, "Case file (.prm) or the name of a bundled case")->required();
   run->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable)");
   run->add_option("--out", out_dir, "Output folder (default: Output/Directory, else runs/<name>-<time>)");
+  bool resume = false;
+  run->add_flag("--resume", resume,
+                "Continue the run in the output folder from its checkpoint.h5 (same case and --set, "
+                "a later Time/End time allowed); its probes.csv, snapshots and log are continued");
   run->add_option("--threads", threads, "threads: OpenMP for SPH, TBB (assembly, vector operations) for FNPT (default: all cores)")->check(CLI::Range(1, 1024));
 
   auto *check = app.add_subcommand("check", "Validate a case and print every resolved parameter");
@@ -171,6 +175,7 @@ int main(int argc, char **argv)
       RunOptions opt;
       opt.output_directory = out_dir;
       opt.threads = threads;
+      opt.resume = resume;
       opt.terminal = isatty(STDOUT_FILENO);
       const int code = run_case(cf, opt);
       // The runner has logged the reason (a numerical failure, or breaking detected by the FNPT

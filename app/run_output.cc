@@ -3,6 +3,7 @@
 #include "app/case_file.h"
 
 #include <charconv>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
@@ -66,6 +67,32 @@ void RunOutput::open_probes(const std::vector<std::string> &names)
   for (const auto &n : names) probes_ << ',' << n;
   probes_ << '\n';
   probes_.flush();
+}
+
+void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
+{
+  const fs::path path = fs::path(dir_) / "probes.csv", tmp = fs::path(dir_) / "probes.csv.tmp";
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot resume: '" + path.string() + "' is missing");
+  std::string header = "t", line;
+  for (const auto &n : names) header += "," + n;
+  if (!std::getline(in, line) || line != header)
+    throw InputError("cannot resume: the columns of '" + path.string() + "' are not this case's probes ('" +
+                     header + "')");
+  std::ofstream out(tmp);
+  out << header << '\n';
+  // The rows carry t to 10 digits; a row after the checkpoint is at least a time step later.
+  while (std::getline(in, line))
+    {
+      const double tr = std::strtod(line.c_str(), nullptr);
+      if (tr > t * (1 + 1e-9) + 1e-12) break;
+      out << line << '\n';
+    }
+  out.close();
+  in.close();
+  fs::rename(tmp, path);
+  probes_.open(path, std::ios::app);
+  if (!probes_) throw InputError("cannot append to '" + path.string() + "'");
 }
 
 void RunOutput::write_probes(double t, const std::vector<double> &values)

@@ -27,6 +27,10 @@ public:
 
   /// Starts probes.csv with the header "t,<names...>".
   void open_probes(const std::vector<std::string> &names);
+  /// Continues the probes.csv of a run resumed at time t: keeps its rows up to t (those of the
+  /// stopped run after its checkpoint go) and appends from there. Throws InputError if the file is
+  /// missing or its header is not "t,<names...>".
+  void continue_probes(const std::vector<std::string> &names, double t);
   /// Appends a row; flushed at most a second after it is written.
   void write_probes(double t, const std::vector<double> &values);
 

@@ -61,6 +61,49 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   write_index();
 }
 
+void SnapshotWriter::continue_series(double t)
+{
+  entries_.clear();
+  H5E_auto2_t old_func;
+  void *old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  // The files are numbered in the order written: take them over while they are before t.
+  bool past = false;
+  for (std::size_t k = 0;; ++k)
+    {
+      char name[64];
+      std::snprintf(name, sizeof name, "particles_%06zu.h5", k);
+      const fs::path path = fs::path(dir_) / "snapshots" / name;
+      if (!fs::exists(path)) break;
+      double time = 0;
+      hsize_t n = 0;
+      const hid_t file = past ? -1 : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+      bool readable = false;
+      if (file >= 0)
+        {
+          const hid_t attr = H5Aopen(file, "time", H5P_DEFAULT);
+          const hid_t set = H5Dopen2(file, "density", H5P_DEFAULT);
+          if (attr >= 0 && set >= 0)
+            {
+              const hid_t space = H5Dget_space(set);
+              readable = H5Aread(attr, H5T_NATIVE_DOUBLE, &time) >= 0 && H5Sget_simple_extent_dims(space, &n, nullptr) == 1;
+              H5Sclose(space);
+            }
+          if (set >= 0) H5Dclose(set);
+          if (attr >= 0) H5Aclose(attr);
+          H5Fclose(file);
+        }
+      past = past || !readable || time > t * (1 + 1e-12) + 1e-12;
+      if (past)
+        fs::remove(path);
+      else
+        entries_.push_back({time, std::string("snapshots/") + name, static_cast<std::size_t>(n)});
+    }
+  H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
+  write_index();
+}
+
 void SnapshotWriter::write_index() const
 {
   pugi::xml_document doc;

@@ -22,6 +22,9 @@ class SnapshotWriter
 public:
   explicit SnapshotWriter(const std::string &directory);
   void write(const ParticleSnapshot &s);
+  /// Continues the series of a run resumed at time t: takes over its snapshots up to t and
+  /// deletes those after (written by the stopped run after its checkpoint).
+  void continue_series(double t);
   std::size_t count() const { return entries_.size(); }
 
 private:

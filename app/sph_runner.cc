@@ -1,5 +1,6 @@
 #include "app/sph_runner.h"
 
+#include "app/checkpoint.h"
 #include "app/progress.h"
 #include "app/run_output.h"
 #include "app/snapshot_writer.h"
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <sstream>
 
 namespace hyflume::app {
@@ -46,6 +48,50 @@ ParticleSnapshot snapshot(const sph::Simulation &sim)
   return s;
 }
 
+/// Every entry of a parameters tree (run.json's "parameters") as "Section/entry" -> value.
+void flatten(const nlohmann::json &j, const std::string &prefix, std::vector<std::pair<std::string, std::string>> &out)
+{
+  for (auto it = j.begin(); it != j.end(); ++it)
+    {
+      const std::string path = prefix.empty() ? it.key() : prefix + "/" + it.key();
+      if (it->is_object())
+        flatten(*it, path, out);
+      else
+        out.emplace_back(path, it->is_string() ? it->get<std::string>() : it->dump());
+    }
+}
+
+/// A resumed run must be the checkpointed one: every parameter the same but those that only say
+/// how far to run and where the outputs go.
+void check_resumable(const CaseFile &cf, const std::string &checkpoint_parameters, const std::string &checkpoint)
+{
+  std::vector<std::pair<std::string, std::string>> now, then;
+  flatten(cf.parameters_json(), "", now);
+  nlohmann::json stored;
+  try
+    {
+      stored = nlohmann::json::parse(checkpoint_parameters);
+    }
+  catch (const std::exception &)
+    {
+      throw InputError("checkpoint '" + checkpoint + "': its parameters are not readable");
+    }
+  flatten(stored, "", then);
+  auto may_differ = [](const std::string &entry) {
+    return entry == "Time/End time" || entry == "Time/Checkpoint interval" || entry == "Output/Directory";
+  };
+  for (const auto &[entry, value] : now)
+    {
+      if (may_differ(entry)) continue;
+      const auto it = std::find_if(then.begin(), then.end(), [&](const auto &e) { return e.first == entry; });
+      const std::string was = it == then.end() ? "(absent)" : it->second;
+      if (was != value)
+        throw InputError("case file '" + cf.path() + "': entry '" + entry + "' is " + value + " here but " + was +
+                         " in the checkpoint '" + checkpoint + "'; a resumed run keeps the checkpointed run's "
+                         "parameters (only Time/End time, Time/Checkpoint interval and Output/Directory may change)");
+    }
+}
+
 } // namespace
 
 int run_sph_case(const CaseFile &cf, const RunOptions &opt)
@@ -72,6 +118,31 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   const std::string dir = !opt.output_directory.empty() ? opt.output_directory
                           : !rs.output_directory.empty() ? rs.output_directory
                                                          : default_run_directory(rs.name);
+  // --resume: the checkpoint of the run in the output folder, checked against this case before
+  // anything is written.
+  const std::string checkpoint_path = (std::filesystem::path(dir) / checkpoint_file_name).string();
+  const std::string parameters_text = cf.parameters_json().dump();
+  if (opt.resume)
+    {
+      const Checkpoint ck = read_checkpoint(checkpoint_path);
+      check_resumable(cf, ck.parameters, checkpoint_path);
+      try
+        {
+          sim->restore(ck.state);
+        }
+      catch (const std::invalid_argument &e)
+        {
+          throw InputError("checkpoint '" + checkpoint_path + "' does not fit this case: " + e.what());
+        }
+      if (!(rs.end_time > sim->time() + 1e-12))
+        throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(rs.end_time) +
+                         " s, not after the checkpoint's t = " + std::to_string(sim->time()) +
+                         " s (--resume continues to a later end time)");
+    }
+  const double t_start = sim->time();
+  // A resumed run's counters go on from the checkpoint's; its rates are those of this session.
+  const sph::RunStatistics at_start = sim->statistics();
+
   RunOutput out(dir);
   SnapshotWriter snapshots(dir);
   const auto &ps = sim->particles();
@@ -92,6 +163,8 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["threads"] = threads;
   run["end_time"] = rs.end_time;
   run["outputs"] = {{"probes", "probes.csv"}, {"snapshots", "particles.xdmf"}, {"log", "log.txt"}};
+  if (rs.checkpoint_interval > 0) run["outputs"]["checkpoint"] = checkpoint_file_name;
+  if (opt.resume) run["resumed_from"] = {{"time", t_start}, {"checkpoint", checkpoint_file_name}};
   out.write_run_json(run);
 
   std::ostringstream head;
@@ -105,9 +178,26 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
             (cfg.integrator == sph::TimeIntegrator::rk4 ? "the integrator is rk4" : "Delta = 0") +
             "; shifting strength " + std::to_string(cfg.shifting_strength) + "; docs/theory.md, Particle shifting)");
 
-  out.open_probes(sim->probe_names());
-  out.write_probes(0.0, sim->probe_values());
-  if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));
+  if (opt.resume)
+    {
+      out.log("resumed from " + checkpoint_path + " at t = " + std::to_string(t_start) + " s, step " +
+              std::to_string(sim->statistics().steps));
+      out.continue_probes(sim->probe_names(), t_start);
+      snapshots.continue_series(t_start);
+    }
+  else
+    {
+      out.open_probes(sim->probe_names());
+      out.write_probes(0.0, sim->probe_values());
+      if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));
+    }
+  // A checkpoint re-sorts the particles (sph::Simulation::checkpoint): taken at fixed simulated
+  // times, it leaves a run reproducible, and a run resumed from one continues as this one does.
+  double last_checkpoint = opt.resume ? t_start : -1;
+  auto write_checkpoint_now = [&] {
+    write_checkpoint(dir, {sim->checkpoint(), parameters_text});
+    last_checkpoint = sim->time();
+  };
 
   const auto t0 = std::chrono::steady_clock::now();
   double probe_seconds = 0; // evaluating the probes (outside step())
@@ -137,7 +227,15 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     tenth_wall = wall_now;
   };
   Progress progress(rs.end_time, out, opt.terminal);
-  double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval;
+  double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval, next_checkpoint = rs.checkpoint_interval;
+  // Resumed: the next probe, snapshot and checkpoint times the stopped run had (the same sums).
+  auto advance_past = [](double &next, double interval, double t) {
+    if (interval > 0)
+      while (next <= t + 1e-12) next += interval;
+  };
+  advance_past(next_probe, rs.probe_interval, t_start);
+  advance_past(next_snap, rs.snapshot_interval, t_start);
+  advance_past(next_checkpoint, rs.checkpoint_interval, t_start);
   std::string status = "ok", message;
   int code = 0;
   interrupted = 0;
@@ -160,6 +258,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
             {
               snapshots.write(snapshot(*sim));
               while (next_snap <= t + 1e-12) next_snap += rs.snapshot_interval;
+            }
+          if (rs.checkpoint_interval > 0 && t >= next_checkpoint - 1e-12)
+            {
+              write_checkpoint_now();
+              advance_past(next_checkpoint, rs.checkpoint_interval, t);
             }
           progress.update(t, sim->statistics().steps);
           if (t >= tenth * rs.end_time / 10 - 1e-12)
@@ -184,6 +287,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   std::signal(SIGINT, previous);
   progress.finish(sim->time(), sim->statistics().steps);
+  // The end, or the interrupt, is a checkpoint too (not a failure: the last good one stays).
+  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != sim->time())
+    {
+      try { write_checkpoint_now(); } catch (const std::exception &e) { out.log(std::string("checkpoint not written: ") + e.what()); }
+    }
   if (code != 0 && rs.snapshot_interval > 0)
     {
       try { snapshots.write(snapshot(*sim)); } catch (...) {}
@@ -194,11 +302,13 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["message"] = message;
   run["simulated_time"] = sim->time();
   run["wall_seconds"] = wall;
-  run["wall_seconds_per_simulated_second"] = sim->time() > 0 ? wall / sim->time() : 0.0;
+  const double simulated = sim->time() - t_start;
+  run["wall_seconds_per_simulated_second"] = simulated > 0 ? wall / simulated : 0.0;
   run["steps"] = st.steps;
   run["force_evaluations"] = st.force_evaluations;
-  run["particle_steps_per_second"] = wall > 0 ? double(st.particle_steps) / wall : 0.0;
-  run["particle_force_evaluations_per_second"] = wall > 0 ? st.particle_force_evaluations / wall : 0.0;
+  run["particle_steps_per_second"] = wall > 0 ? double(st.particle_steps - at_start.particle_steps) / wall : 0.0;
+  run["particle_force_evaluations_per_second"] =
+      wall > 0 ? double(st.particle_force_evaluations - at_start.particle_force_evaluations) / wall : 0.0;
   run["neighbour_rebuilds"] = st.neighbour_rebuilds;
   run["shifting_steps_beyond_limit"] = st.shifting_beyond_limit;
   run["splash_density_floorings"] = st.splash_floorings;
@@ -219,7 +329,8 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["cost_by_tenth"] = cost_by_tenth;
   run["snapshots"] = snapshots.count();
   run["pair_interactions"] = st.pair_interactions;
-  run["ns_per_interaction"] = st.pair_interactions > 0 ? 1e9 * (st.seconds_forces + st.seconds_continuity) / st.pair_interactions : 0.0;
+  const double pairs = double(st.pair_interactions - at_start.pair_interactions);
+  run["ns_per_interaction"] = pairs > 0 ? 1e9 * (st.seconds_forces + st.seconds_continuity) / pairs : 0.0;
   run["neighbour_list_bytes"] = sim->neighbour_list_bytes();
   {
     struct rusage ru;
@@ -232,7 +343,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   out.write_run_json(run);
   std::ostringstream tail;
   tail << (status == "ok" ? "done" : status) << ": t = " << sim->time() << " s, " << st.steps << " steps, "
-       << wall << " s wall (" << (sim->time() > 0 ? wall / sim->time() : 0) << " s per simulated s), "
+       << wall << " s wall (" << (simulated > 0 ? wall / simulated : 0) << " s per simulated s), "
        << static_cast<double>(run["particle_steps_per_second"]) / 1e6 << " M particle-steps/s";
   if (st.spilled_particles > 0)
     tail << "; " << st.spilled_particles << " fluid particle(s), " << st.spilled_mass

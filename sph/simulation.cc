@@ -8,6 +8,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 #include <utility>
 
 namespace hyflume::sph {
@@ -95,6 +98,12 @@ void Simulation::rebuild_neighbours()
   if (outside > 0) check_health();
 
   ps_.reorder(perm_);
+  index_neighbours();
+  stats_.seconds_neighbour += seconds_since(t0);
+}
+
+void Simulation::index_neighbours()
+{
   grid_.index_sorted(ps_.x, ps_.z);
   if (config_.wall_model == WallModel::ghost)
     {
@@ -122,7 +131,99 @@ void Simulation::rebuild_neighbours()
   ps_.x0 = ps_.x;
   ps_.z0 = ps_.z;
   ++stats_.neighbour_rebuilds;
-  stats_.seconds_neighbour += seconds_since(t0);
+}
+
+namespace {
+/// The per-particle state that lives across steps: what ParticleSet::reorder moves (the other
+/// fields are recomputed from it before use), by name, as doubles.
+template <class F>
+void for_each_state_array(ParticleSet &ps, F &&f)
+{
+  f("x", ps.x); f("z", ps.z); f("u", ps.u); f("w", ps.w); f("rho", ps.rho); f("mass", ps.mass);
+  f("fluid", ps.fluid); f("xs", ps.xs); f("zs", ps.zs); f("x_rest", ps.x_rest); f("z_rest", ps.z_rest);
+  f("xs_rest", ps.xs_rest); f("zs_rest", ps.zs_rest); f("drho", ps.drho); f("xsph_u", ps.xsph_u);
+  f("xsph_w", ps.xsph_w); f("lambda", ps.lambda); f("wall_u", ps.wall_u); f("wall_w", ps.wall_w);
+  f("wall_ax", ps.wall_ax); f("wall_az", ps.wall_az); f("kind", ps.kind); f("id", ps.id);
+  f("body", ps.body); f("ghost_of", ps.ghost_of); f("ghost_mirror", ps.ghost_mirror);
+}
+} // namespace
+
+SimulationState Simulation::checkpoint()
+{
+  rebuild_neighbours();
+  SimulationState st;
+  for_each_state_array(ps_, [&](const char *name, const auto &v) {
+    st.arrays.emplace_back(name, std::vector<double>(v.size()));
+    std::transform(v.begin(), v.end(), st.arrays.back().second.begin(),
+                   [](auto a) { return static_cast<double>(a); });
+  });
+  const RunStatistics &r = stats_;
+  auto count = [](std::size_t c) { return static_cast<double>(c); };
+  st.scalars = {{"time", time_}, {"dt", dt_}, {"max_speed", max_speed_}, {"max_accel", max_accel_},
+                {"last_max_shift", last_max_shift_}, {"max_wall_speed", max_wall_speed_},
+                {"damping_loss", damping_loss_}, {"steps", count(r.steps)},
+                {"particle_steps", count(r.particle_steps)}, {"force_evaluations", count(r.force_evaluations)},
+                {"particle_force_evaluations", count(r.particle_force_evaluations)},
+                {"pair_interactions", count(r.pair_interactions)}, {"neighbour_rebuilds", count(r.neighbour_rebuilds)},
+                {"wall_reflections", count(r.wall_reflections)}, {"shifting_beyond_limit", count(r.shifting_beyond_limit)},
+                {"splash_floorings", count(r.splash_floorings)}, {"spilled_particles", count(r.spilled_particles)},
+                {"spilled_mass", r.spilled_mass}};
+  return st;
+}
+
+void Simulation::restore(const SimulationState &st)
+{
+  auto scalar = [&](const std::string &name) {
+    for (const auto &[n, v] : st.scalars)
+      if (n == name) return v;
+    throw std::invalid_argument("the checkpoint has no value '" + name + "'");
+  };
+  std::size_t n = 0;
+  for (const auto &[name, v] : st.arrays)
+    if (name == "x") n = v.size();
+  if (n == 0) throw std::invalid_argument("the checkpoint holds no particles");
+  ps_.resize(n);
+  for_each_state_array(ps_, [&](const char *name, auto &v) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    const auto it = std::find_if(st.arrays.begin(), st.arrays.end(), [&](const auto &a) { return a.first == name; });
+    if (it == st.arrays.end()) throw std::invalid_argument(std::string("the checkpoint has no array '") + name + "'");
+    if (it->second.size() != n)
+      throw std::invalid_argument(std::string("the checkpoint's array '") + name + "' has " +
+                                  std::to_string(it->second.size()) + " values for " + std::to_string(n) + " particles");
+    std::transform(it->second.begin(), it->second.end(), v.begin(), [](double a) { return static_cast<T>(a); });
+  });
+  ps_.count_kinds();
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps_.body[i] >= static_cast<std::int32_t>(bodies_.size()))
+      throw std::invalid_argument("the checkpoint's walls belong to moving bodies this case does not have");
+  if (ps_.n_fluid == 0) throw std::invalid_argument("the checkpoint holds no fluid");
+  time_ = scalar("time");
+  dt_ = scalar("dt");
+  max_speed_ = scalar("max_speed");
+  max_accel_ = scalar("max_accel");
+  last_max_shift_ = scalar("last_max_shift");
+  max_wall_speed_ = scalar("max_wall_speed");
+  damping_loss_ = scalar("damping_loss");
+  RunStatistics r;
+  auto count = [&](const char *name) { return static_cast<std::size_t>(scalar(name)); };
+  r.steps = count("steps");
+  r.particle_steps = count("particle_steps");
+  r.force_evaluations = count("force_evaluations");
+  r.particle_force_evaluations = count("particle_force_evaluations");
+  r.pair_interactions = count("pair_interactions");
+  r.neighbour_rebuilds = count("neighbour_rebuilds");
+  r.wall_reflections = count("wall_reflections");
+  r.shifting_beyond_limit = count("shifting_beyond_limit");
+  r.splash_floorings = count("splash_floorings");
+  r.spilled_particles = count("spilled_particles");
+  r.spilled_mass = scalar("spilled_mass");
+  stats_ = r;
+  spill_pending_ = false;
+  // The bodies at the checkpoint's time (their walls are placed as the step placed them), then
+  // the lists of the checkpoint, which was taken right after a sort: no sort here, so the order
+  // and the lists are those the checkpointed run continued with.
+  move_walls(time_);
+  index_neighbours();
 }
 
 void Simulation::ensure_neighbours(double dt)

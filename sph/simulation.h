@@ -43,10 +43,27 @@ struct RunStatistics
   double seconds_total = 0;                   // wall time in step()
 };
 
+/// What a checkpoint holds of a simulation (Simulation::checkpoint, Simulation::restore): the
+/// per-particle state that lives across steps, by name, and the scalars (time, step size, the
+/// bounds of the time-step control, the run statistics). Integers are stored as doubles (exact).
+struct SimulationState
+{
+  std::vector<std::pair<std::string, std::vector<double>>> arrays;
+  std::vector<std::pair<std::string, double>> scalars;
+};
+
 class Simulation
 {
 public:
   explicit Simulation(const SphConfig &config);
+
+  /// The state to continue from. Taking it re-sorts the particles and rebuilds the neighbour
+  /// lists first, so that a simulation restored from it continues exactly as this one does (the
+  /// same particles in the same order, the same lists), bit for bit.
+  SimulationState checkpoint();
+  /// Continues from a checkpoint of a simulation with the same configuration (the run's case file
+  /// checks that). Throws std::invalid_argument if the state does not fit this simulation.
+  void restore(const SimulationState &state);
 
   /// Advances one adaptive time step. Throws NumericalFailure.
   void step();
@@ -101,6 +118,8 @@ private:
     return p.type == ProbeType::pressure && config_.probe_write_wetted;
   }
   void rebuild_neighbours();
+  /// The part of rebuild_neighbours() after the sort: cell ranges, ghost sources, wall lists.
+  void index_neighbours();
   void ensure_neighbours(double dt);
   double stable_time_step();
   void evaluate_full_rates();   // eos, walls, gradient, momentum + continuity

@@ -26,7 +26,7 @@ gtest_discover_tests(sph_unit_tests_portable TEST_PREFIX "portable." DISCOVERY_T
 
 # Physics checks at coarse resolution against analytic references and conservation laws.
 add_executable(sph_physics_tests sph/test_hydrostatic.cc sph/test_conservation.cc sph/test_moving_walls.cc
-               sph/test_shifting.cc)
+               sph/test_shifting.cc sph/test_checkpoint.cc)
 target_link_libraries(sph_physics_tests PRIVATE hyflume_sph GTest::gtest_main hyflume_fast_flags)
 gtest_discover_tests(sph_physics_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics")
 
@@ -75,6 +75,10 @@ endforeach()
 # The output contract of a run and of a failing run (exit code 3).
 add_test(NAME cli.run_outputs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_outputs.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
+# Checkpoints and --resume: a resumed run continues bit for bit; refused resumes lose nothing.
+add_test(NAME cli.checkpoint_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_resume.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
+set_tests_properties(cli.checkpoint_resume PROPERTIES LABELS "cli")
 add_test(NAME cli.list_shows_bundled_cases
          COMMAND $<TARGET_FILE:hyflume> list)
 set_tests_properties(cli.list_shows_bundled_cases PROPERTIES

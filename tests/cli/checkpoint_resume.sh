@@ -1,0 +1,47 @@
+#!/bin/bash
+# usage: checkpoint_resume.sh HYFLUME CASE_DIR
+# Checkpoints and --resume (Time/Checkpoint interval): the tiny dam break run to 0.3 s in one go,
+# and run to 0.2 s, then resumed to 0.3 s after the rows and a snapshot of a run killed past its
+# checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
+# same snapshot times. Then the refusals (exit code 2, nothing of the folder lost): a resumed run
+# with another parameter, with an end time not after the checkpoint, and without a checkpoint.
+set -u
+hyflume="$1"; cases="$2"
+work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+run() { "$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --set "Time/Checkpoint interval=0.1" "$@"; }
+
+run --out "$work/ref" --set "Time/End time=0.3" > "$work/ref.log" 2>&1 || fail "one-go run exited $?"
+run --out "$work/split" --set "Time/End time=0.2" > "$work/s1.log" 2>&1 || fail "first part exited $?"
+[ -f "$work/split/checkpoint.h5" ] || fail "no checkpoint.h5 after the first part"
+# What a run killed after its checkpoint at 0.2 s leaves: rows and a snapshot past it.
+tail -n +"$(($(wc -l < "$work/split/probes.csv") + 1))" "$work/ref/probes.csv" | head -3 >> "$work/split/probes.csv"
+last=$(ls "$work/split/snapshots" | tail -1)
+cp "$work/ref/snapshots/particles_000011.h5" "$work/split/snapshots/particles_0000$(printf %02d $((10#${last:10:6} + 1))).h5"
+run --out "$work/split" --set "Time/End time=0.3" --resume > "$work/s2.log" 2>&1 || fail "resumed run exited $?"
+grep -q "resumed from" "$work/s2.log" || fail "the log does not say it resumed"
+cmp "$work/ref/probes.csv" "$work/split/probes.csv" || fail "probes.csv of the resumed run differs from the one-go run's"
+diff <(grep -o 'Time Value="[^"]*"' "$work/ref/particles.xdmf") <(grep -o 'Time Value="[^"]*"' "$work/split/particles.xdmf") \
+  || fail "snapshot times differ"
+[ "$(ls "$work/ref/snapshots" | wc -l)" = "$(ls "$work/split/snapshots" | wc -l)" ] || fail "snapshot counts differ"
+/usr/bin/python3 -c "
+import json, sys
+r = json.load(open('$work/split/run.json'))
+assert r['status'] == 'ok' and abs(r['resumed_from']['time'] - 0.2) < 0.01, r.get('resumed_from')
+assert r['steps'] == json.load(open('$work/ref/run.json'))['steps']
+" || fail "run.json of the resumed run"
+
+# Refusals: exit code 2, a message naming the entry, the folder as it was.
+cp "$work/split/probes.csv" "$work/probes.before"
+expect_refused() { # what the message must name, then the run's arguments
+  local name="$1"; shift
+  run "$@" > "$work/refused.log" 2>&1; local rc=$?
+  [ $rc -eq 2 ] || fail "resume with $* exited $rc, expected 2"
+  grep -q "$name" "$work/refused.log" || fail "message does not name $name: $(cat "$work/refused.log")"
+}
+expect_refused "SPH/Particle spacing" --out "$work/split" --set "Time/End time=0.4" --set "SPH/Particle spacing=0.03" --resume
+expect_refused "Time/End time" --out "$work/split" --set "Time/End time=0.25" --resume
+cmp "$work/probes.before" "$work/split/probes.csv" || fail "a refused resume changed probes.csv"
+expect_refused "checkpoint" --out "$work/none" --set "Time/End time=0.4" --resume
+[ ! -e "$work/none" ] || fail "a refused resume created its output folder"
+echo "ok"
