@@ -61,6 +61,17 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   write_index();
 }
 
+void SnapshotWriter::start_series()
+{
+  entries_.clear();
+  std::error_code ec;
+  for (const auto &f : fs::directory_iterator(fs::path(dir_) / "snapshots", ec))
+    {
+      const std::string name = f.path().filename().string();
+      if (name.rfind("particles_", 0) == 0 && f.path().extension() == ".h5") fs::remove(f.path(), ec);
+    }
+}
+
 void SnapshotWriter::continue_series(double t)
 {
   entries_.clear();

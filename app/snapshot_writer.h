@@ -22,6 +22,9 @@ class SnapshotWriter
 public:
   explicit SnapshotWriter(const std::string &directory);
   void write(const ParticleSnapshot &s);
+  /// Starts a new series: removes the snapshot files an earlier run left in the folder (they would
+  /// otherwise mix with this run's, and a resumed run would take them over).
+  void start_series();
   /// Continues the series of a run resumed at time t: takes over its snapshots up to t and
   /// deletes those after (written by the stopped run after its checkpoint).
   void continue_series(double t);

@@ -187,6 +187,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   else
     {
+      // A new run in a folder that held one: its checkpoint and snapshots go (probes.csv and
+      // run.json are rewritten), so that nothing of it is taken for this run's.
+      std::error_code ec;
+      std::filesystem::remove(checkpoint_path, ec);
+      snapshots.start_series();
       out.open_probes(sim->probe_names());
       out.write_probes(0.0, sim->probe_values());
       if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));

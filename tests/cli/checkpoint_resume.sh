@@ -4,7 +4,8 @@
 # and run to 0.2 s, then resumed to 0.3 s after the rows and a snapshot of a run killed past its
 # checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
 # same snapshot times. Then the refusals (exit code 2, nothing of the folder lost): a resumed run
-# with another parameter, with an end time not after the checkpoint, and without a checkpoint.
+# with another parameter, with an end time not after the checkpoint, and without a checkpoint;
+# and a new run in the folder (no --resume) removes the old run's checkpoint and snapshots.
 set -u
 hyflume="$1"; cases="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -44,4 +45,9 @@ expect_refused "Time/End time" --out "$work/split" --set "Time/End time=0.25" --
 cmp "$work/probes.before" "$work/split/probes.csv" || fail "a refused resume changed probes.csv"
 expect_refused "checkpoint" --out "$work/none" --set "Time/End time=0.4" --resume
 [ ! -e "$work/none" ] || fail "a refused resume created its output folder"
+# A new run (no --resume) in that folder starts afresh: the old checkpoint and snapshots go.
+"$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/split" > "$work/fresh.log" 2>&1 || fail "fresh run exited $?"
+[ ! -e "$work/split/checkpoint.h5" ] || fail "a new run without checkpoints kept the old checkpoint.h5"
+[ "$(ls "$work/split/snapshots" | wc -l)" = "$(grep -c 'Time Value' "$work/split/particles.xdmf")" ] \
+  || fail "a new run kept snapshot files of the old one"
 echo "ok"
