@@ -14,6 +14,7 @@ struct Checkpoint
 {
   sph::SimulationState state;
   std::string parameters; // the run's resolved parameters, as the JSON text of run.json's "parameters"
+  std::string version;    // of the program that wrote it (a resumed run notes a different one)
 };
 
 inline constexpr const char *checkpoint_file_name = "checkpoint.h5";

@@ -26,7 +26,9 @@ std::string hms(double s)
 std::string Progress::line(double t, std::size_t steps, double elapsed) const
 {
   const double frac = end_time_ > 0 ? std::min(1.0, t / end_time_) : 1.0;
-  const double left = frac > 0 ? elapsed * (1.0 - frac) / frac : -1;
+  // Time left at this session's pace (a resumed run started at first_time_).
+  const double done = end_time_ > first_time_ ? std::min(1.0, (t - first_time_) / (end_time_ - first_time_)) : 1.0;
+  const double left = done > 0 ? elapsed * (1.0 - done) / done : -1;
   char b[256];
   if (terminal_)
     {
@@ -40,6 +42,12 @@ std::string Progress::line(double t, std::size_t steps, double elapsed) const
     std::snprintf(b, sizeof b, "progress: t = %.4f / %.4g s (%.1f%%), step %zu, %.0f steps/s, elapsed %s, left %s",
                   t, end_time_, 100 * frac, steps, rate_, hms(elapsed).c_str(), hms(left).c_str());
   return b;
+}
+
+void Progress::resumed_at(double t, std::size_t steps)
+{
+  first_time_ = t;
+  first_steps_ = last_steps_ = steps;
 }
 
 void Progress::update(double t, std::size_t steps)
@@ -63,7 +71,7 @@ void Progress::update(double t, std::size_t steps)
 void Progress::finish(double t, std::size_t steps)
 {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  rate_ = elapsed > 0 ? steps / elapsed : 0;
+  rate_ = elapsed > 0 ? (steps - first_steps_) / elapsed : 0;
   if (terminal_) std::cout << line(t, steps, elapsed) << std::endl;
 }
 

@@ -69,9 +69,9 @@ void RunOutput::open_probes(const std::vector<std::string> &names)
   probes_.flush();
 }
 
-void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
+void RunOutput::check_probes_resumable(const std::string &directory, const std::vector<std::string> &names)
 {
-  const fs::path path = fs::path(dir_) / "probes.csv", tmp = fs::path(dir_) / "probes.csv.tmp";
+  const fs::path path = fs::path(directory) / "probes.csv";
   std::ifstream in(path);
   if (!in) throw InputError("cannot resume: '" + path.string() + "' is missing");
   std::string header = "t", line;
@@ -79,6 +79,16 @@ void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
   if (!std::getline(in, line) || line != header)
     throw InputError("cannot resume: the columns of '" + path.string() + "' are not this case's probes ('" +
                      header + "')");
+}
+
+void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
+{
+  check_probes_resumable(dir_, names);
+  const fs::path path = fs::path(dir_) / "probes.csv", tmp = fs::path(dir_) / "probes.csv.tmp";
+  std::ifstream in(path);
+  std::string header = "t", line;
+  for (const auto &n : names) header += "," + n;
+  std::getline(in, line);
   std::ofstream out(tmp);
   out << header << '\n';
   // The rows carry t to 10 digits; a row after the checkpoint is at least a time step later.

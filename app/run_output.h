@@ -31,7 +31,13 @@ public:
   /// stopped run after its checkpoint go) and appends from there. Throws InputError if the file is
   /// missing or its header is not "t,<names...>".
   void continue_probes(const std::vector<std::string> &names, double t);
-  /// Appends a row; flushed at most a second after it is written.
+  /// Throws InputError unless `directory`/probes.csv exists with the header "t,<names...>" (what
+  /// continue_probes needs; checked before a resumed run writes anything).
+  static void check_probes_resumable(const std::string &directory, const std::vector<std::string> &names);
+  /// Writes the rows so far to the file (before a checkpoint).
+  void flush_probes() { if (probes_.is_open()) probes_.flush(); }
+  /// Appends a row; flushed by the next row written a second or more after the last flush, by
+  /// flush_probes(), and by write_run_json().
   void write_probes(double t, const std::vector<double> &values);
 
   /// Writes run.json atomically (temporary file + rename).

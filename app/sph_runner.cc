@@ -20,8 +20,8 @@ namespace hyflume::app {
 
 namespace {
 
-volatile std::sig_atomic_t interrupted = 0;
-extern "C" void on_interrupt(int) { interrupted = 1; }
+volatile std::sig_atomic_t interrupted = 0; // the signal that asked the run to stop, 0 none
+extern "C" void on_interrupt(int sig) { interrupted = sig; }
 
 ParticleSnapshot snapshot(const sph::Simulation &sim)
 {
@@ -122,8 +122,12 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   // anything is written.
   const std::string checkpoint_path = (std::filesystem::path(dir) / checkpoint_file_name).string();
   const std::string parameters_text = cf.parameters_json().dump();
+  std::string resume_note;
   if (opt.resume)
     {
+      if (opt.output_directory.empty() && rs.output_directory.empty())
+        throw InputError("--resume continues the run in an output folder: give it with --out DIR (or the case "
+                         "file's Output/Directory)");
       const Checkpoint ck = read_checkpoint(checkpoint_path);
       check_resumable(cf, ck.parameters, checkpoint_path);
       try
@@ -134,11 +138,18 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
         {
           throw InputError("checkpoint '" + checkpoint_path + "' does not fit this case: " + e.what());
         }
+      if (ck.version != program_version())
+        resume_note = "note: the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
+                      ": the run goes on, but not bit for bit as the stopped one would have";
+      RunOutput::check_probes_resumable(dir, sim->probe_names());
       if (!(rs.end_time > sim->time() + 1e-12))
         throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(rs.end_time) +
                          " s, not after the checkpoint's t = " + std::to_string(sim->time()) +
                          " s (--resume continues to a later end time)");
     }
+  else if (std::filesystem::exists(checkpoint_path))
+    throw InputError("output folder '" + dir + "' holds the checkpoint of an earlier run (" + checkpoint_path +
+                     "): continue it with --resume, or remove the file (or choose another --out) to start afresh");
   const double t_start = sim->time();
   // A resumed run's counters go on from the checkpoint's; its rates are those of this session.
   const sph::RunStatistics at_start = sim->statistics();
@@ -182,15 +193,14 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     {
       out.log("resumed from " + checkpoint_path + " at t = " + std::to_string(t_start) + " s, step " +
               std::to_string(sim->statistics().steps));
+      if (!resume_note.empty()) out.log(resume_note);
       out.continue_probes(sim->probe_names(), t_start);
       snapshots.continue_series(t_start);
     }
   else
     {
-      // A new run in a folder that held one: its checkpoint and snapshots go (probes.csv and
-      // run.json are rewritten), so that nothing of it is taken for this run's.
-      std::error_code ec;
-      std::filesystem::remove(checkpoint_path, ec);
+      // A new run in a folder that held one (without a checkpoint: that is refused above): its
+      // snapshots go (probes.csv and run.json are rewritten), so that none is taken for this run's.
       snapshots.start_series();
       out.open_probes(sim->probe_names());
       out.write_probes(0.0, sim->probe_values());
@@ -199,9 +209,20 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   // A checkpoint re-sorts the particles (sph::Simulation::checkpoint): taken at fixed simulated
   // times, it leaves a run reproducible, and a run resumed from one continues as this one does.
   double last_checkpoint = opt.resume ? t_start : -1;
+  // probes.csv is flushed first: its rows up to the checkpoint are on disk before the checkpoint
+  // is (a resumed run keeps those and appends). A checkpoint that cannot be written (disk full)
+  // is logged, and the run goes on.
   auto write_checkpoint_now = [&] {
-    write_checkpoint(dir, {sim->checkpoint(), parameters_text});
-    last_checkpoint = sim->time();
+    try
+      {
+        out.flush_probes();
+        write_checkpoint(dir, {sim->checkpoint(), parameters_text, program_version()});
+        last_checkpoint = sim->time();
+      }
+    catch (const std::exception &e)
+      {
+        out.log(std::string("warning: checkpoint at t = ") + std::to_string(sim->time()) + " s not written: " + e.what());
+      }
   };
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -213,6 +234,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   sph::RunStatistics tenth_start = sim->statistics();
   double tenth_wall = 0;
   int tenth = 1;
+  while (tenth * rs.end_time / 10 <= t_start + 1e-12) ++tenth; // resumed: the tenths still to come
   auto close_tenth = [&](double t) {
     const auto &a = sim->statistics();
     const double steps = static_cast<double>(a.steps - tenth_start.steps);
@@ -232,6 +254,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     tenth_wall = wall_now;
   };
   Progress progress(rs.end_time, out, opt.terminal);
+  if (opt.resume) progress.resumed_at(t_start, sim->statistics().steps);
   double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval, next_checkpoint = rs.checkpoint_interval;
   // Resumed: the next probe, snapshot and checkpoint times the stopped run had (the same sums).
   auto advance_past = [](double &next, double interval, double t) {
@@ -244,7 +267,10 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   std::string status = "ok", message;
   int code = 0;
   interrupted = 0;
+  // Ctrl-C, and the SIGTERM of a batch scheduler or `kill`: the run stops after its step, closes
+  // its outputs and writes its checkpoint.
   auto previous = std::signal(SIGINT, on_interrupt);
+  auto previous_term = std::signal(SIGTERM, on_interrupt);
   try
     {
       while (sim->time() < rs.end_time - 1e-12)
@@ -278,8 +304,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
           if (interrupted)
             {
               status = "interrupted";
-              message = "interrupted by the user at t = " + std::to_string(t) + " s";
-              code = 130;
+              message = std::string(interrupted == SIGTERM ? "terminated (SIGTERM)" : "interrupted by the user") +
+                        " at t = " + std::to_string(t) + " s";
+              code = 128 + interrupted;
               break;
             }
         }
@@ -291,16 +318,15 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       code = 3;
     }
   std::signal(SIGINT, previous);
+  std::signal(SIGTERM, previous_term);
   progress.finish(sim->time(), sim->statistics().steps);
-  // The end, or the interrupt, is a checkpoint too (not a failure: the last good one stays).
-  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != sim->time())
-    {
-      try { write_checkpoint_now(); } catch (const std::exception &e) { out.log(std::string("checkpoint not written: ") + e.what()); }
-    }
   if (code != 0 && rs.snapshot_interval > 0)
     {
       try { snapshots.write(snapshot(*sim)); } catch (...) {}
     }
+  // The end, or the interrupt, is a checkpoint too (not a failure: the last good one stays).
+  // After the snapshot: the checkpoint re-sorts the particles.
+  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != sim->time()) write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto &st = sim->statistics();
   run["status"] = status;

@@ -66,22 +66,28 @@ public:
     for (int iz = iz0; iz <= iz1; ++iz) f(begin(ix0, iz), end(ix1, iz));
   }
 
+  /// The most a particle moves between sorts (the neighbour skin, skin R): the probes' row and
+  /// column ranges reach that many cells beyond where the particles were sorted (1 cell for a
+  /// skin below 1 with cells of R (1 + skin)/2).
+  void set_max_displacement(double d) { move_cells_ = std::max(1, static_cast<int>(std::ceil(d / cs_))); }
+
   /// The index range of row iz (cells [ix0, ix1] of it, contiguous) that holds every particle of
   /// that row now within horizontal distance `half_width` of the line x = x0 + slope (z - z0):
-  /// a particle moves less than a cell between sorts (skin R against cells of R (1 + skin)/reach),
-  /// so the row's particles lie within one cell of it, and their cells at the sort within one
-  /// cell of where they are. The edge rows also hold the particles clamped into them from beyond
-  /// the box, at any height: there a tilted line takes the whole row.
+  /// a particle moves at most move_cells_ cells between sorts, so the row's particles lie within
+  /// that of it, and their cells at the sort within that of where they are. The edge rows also
+  /// hold the particles clamped into them from beyond the box, at any height: there a tilted line
+  /// takes the whole row.
   std::pair<std::uint32_t, std::uint32_t> row_range_along_line(int iz, double x0, double z0, double slope,
                                                                double half_width) const
   {
     int ix0 = 0, ix1 = nx_ - 1;
     if (slope == 0.0 || (iz > 0 && iz < nz_ - 1))
       {
-        const double za = box_.zmin + (iz - 1) * cs_, zb = box_.zmin + (iz + 2) * cs_;
+        const int m = move_cells_;
+        const double za = box_.zmin + (iz - m) * cs_, zb = box_.zmin + (iz + 1 + m) * cs_;
         const double xa = x0 + slope * (za - z0), xb = x0 + slope * (zb - z0);
-        ix0 = std::max(cell_x(std::min(xa, xb) - half_width) - 1, 0);
-        ix1 = std::min(cell_x(std::max(xa, xb) + half_width) + 1, nx_ - 1);
+        ix0 = std::max(cell_x(std::min(xa, xb) - half_width) - m, 0);
+        ix1 = std::min(cell_x(std::max(xa, xb) + half_width) + m, nx_ - 1);
       }
     return {begin(ix0, iz), end(ix1, iz)};
   }
@@ -91,7 +97,7 @@ public:
   {
     if (iz <= 0) return -std::numeric_limits<double>::infinity();
     if (iz >= nz_) return std::numeric_limits<double>::infinity();
-    return box_.zmin + (iz + 1) * cs_;
+    return box_.zmin + (iz + move_cells_) * cs_;
   }
 
   /// The cell column and row of a point, clamped into the grid (inline: the sweeps and the probes
@@ -135,7 +141,7 @@ public:
 
 private:
   Box box_;
-  int reach_ = 1;
+  int reach_ = 1, move_cells_ = 1;
   double cs_ = 1, inv_cs_ = 1;
   int nx_ = 1, nz_ = 1;
   std::vector<std::uint32_t> start_, count_, cell_of_;

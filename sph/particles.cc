@@ -95,8 +95,10 @@ void permute(std::vector<T> &v, const std::vector<std::uint32_t> &perm, std::vec
 void ParticleSet::reorder(const std::vector<std::uint32_t> &perm)
 {
   // Only the state that lives across steps moves; derived fields are recomputed before use.
+  // The pressure moves too, though each step recomputes it: the probes and snapshots of a step
+  // that ends in a sort (a spill taken out, a checkpoint) read it after the sort.
   for (auto *v : {&x, &z, &u, &w, &rho, &mass, &fluid, &xs, &zs, &x_rest, &z_rest, &xs_rest, &zs_rest,
-                  &drho, &xsph_u, &xsph_w, &lambda, &wall_u, &wall_w, &wall_ax, &wall_az})
+                  &drho, &xsph_u, &xsph_w, &lambda, &wall_u, &wall_w, &wall_ax, &wall_az, &p})
     permute(*v, perm, scratch_);
   std::vector<ParticleKind> tk;
   permute(kind, perm, tk);

@@ -79,6 +79,7 @@ Simulation::Simulation(const SphConfig &config)
   move_walls(0.0);
   list_radius_ = scheme_.support_radius() * (1.0 + config_.skin);
   grid_.setup(box_, list_radius_, grid_reach);
+  grid_.set_max_displacement(config_.skin * scheme_.support_radius());
   rebuild_neighbours();
   // Rates of the initial state, needed by the first half step of the symplectic scheme.
   evaluate_full_rates();
@@ -99,6 +100,7 @@ void Simulation::rebuild_neighbours()
 
   ps_.reorder(perm_);
   index_neighbours();
+  ++stats_.neighbour_rebuilds;
   stats_.seconds_neighbour += seconds_since(t0);
 }
 
@@ -130,7 +132,6 @@ void Simulation::index_neighbours()
 
   ps_.x0 = ps_.x;
   ps_.z0 = ps_.z;
-  ++stats_.neighbour_rebuilds;
 }
 
 namespace {
@@ -150,7 +151,10 @@ void for_each_state_array(ParticleSet &ps, F &&f)
 
 SimulationState Simulation::checkpoint()
 {
+  // The sort is counted as a rebuild, but its time is not the step's (it is the run's, outside it).
+  const double step_seconds = stats_.seconds_neighbour;
   rebuild_neighbours();
+  stats_.seconds_neighbour = step_seconds;
   SimulationState st;
   for_each_state_array(ps_, [&](const char *name, const auto &v) {
     st.arrays.emplace_back(name, std::vector<double>(v.size()));

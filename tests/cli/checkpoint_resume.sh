@@ -5,7 +5,7 @@
 # checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
 # same snapshot times. Then the refusals (exit code 2, nothing of the folder lost): a resumed run
 # with another parameter, with an end time not after the checkpoint, and without a checkpoint;
-# and a new run in the folder (no --resume) removes the old run's checkpoint and snapshots.
+# a new run over a checkpoint (no --resume) is refused; without it, it removes the old snapshots.
 set -u
 hyflume="$1"; cases="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -32,6 +32,20 @@ assert r['status'] == 'ok' and abs(r['resumed_from']['time'] - 0.2) < 0.01, r.ge
 assert r['steps'] == json.load(open('$work/ref/run.json'))['steps']
 " || fail "run.json of the resumed run"
 
+# A run killed with SIGKILL some time after its first checkpoint (probes every 2 ms, so that rows
+# past the checkpoint are in flight), resumed: the same probes.csv as the run without the kill.
+run --out "$work/ref5" --set "Time/End time=5" --set "Time/Checkpoint interval=0.5" --set "Time/Probe interval=0.002" \
+  --set "Time/Snapshot interval=0" > "$work/ref5.log" 2>&1 || fail "one-go run to 5 s exited $?"
+run --out "$work/killed" --set "Time/End time=4" --set "Time/Checkpoint interval=0.5" --set "Time/Probe interval=0.002" \
+  --set "Time/Snapshot interval=0" > "$work/killed.log" 2>&1 &
+pid=$!
+for _ in $(seq 200); do [ -e "$work/killed/checkpoint.h5" ] && break; sleep 0.05; done
+sleep 0.3
+kill -KILL $pid 2> /dev/null; wait $pid 2> /dev/null
+run --out "$work/killed" --set "Time/End time=5" --set "Time/Checkpoint interval=0.5" --set "Time/Probe interval=0.002" \
+  --set "Time/Snapshot interval=0" --resume > "$work/killed2.log" 2>&1 || fail "resume after SIGKILL exited $?: $(cat "$work/killed2.log")"
+cmp "$work/ref5/probes.csv" "$work/killed/probes.csv" || fail "probes.csv after SIGKILL and resume differs from the one-go run's"
+
 # Refusals: exit code 2, a message naming the entry, the folder as it was.
 cp "$work/split/probes.csv" "$work/probes.before"
 expect_refused() { # what the message must name, then the run's arguments
@@ -44,10 +58,20 @@ expect_refused "SPH/Particle spacing" --out "$work/split" --set "Time/End time=0
 expect_refused "Time/End time" --out "$work/split" --set "Time/End time=0.25" --resume
 cmp "$work/probes.before" "$work/split/probes.csv" || fail "a refused resume changed probes.csv"
 expect_refused "checkpoint" --out "$work/none" --set "Time/End time=0.4" --resume
+expect_refused "\-\-out" --set "Time/End time=0.4" --resume
+mv "$work/split/probes.csv" "$work/probes.moved"
+expect_refused "probes.csv" --out "$work/split" --set "Time/End time=0.4" --resume
+mv "$work/probes.moved" "$work/split/probes.csv"
+/usr/bin/python3 -c "import json; assert json.load(open('$work/split/run.json'))['status'] == 'ok'" \
+  || fail "a refused resume rewrote run.json"
 [ ! -e "$work/none" ] || fail "a refused resume created its output folder"
-# A new run (no --resume) in that folder starts afresh: the old checkpoint and snapshots go.
+# A new run (no --resume) in that folder is refused while it holds a checkpoint; without the
+# checkpoint it starts afresh and the old snapshots go.
+"$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/split" > "$work/fresh.log" 2>&1
+[ $? -eq 2 ] && grep -q "resume" "$work/fresh.log" || fail "a new run over a checkpoint was not refused: $(cat "$work/fresh.log")"
+cmp "$work/probes.before" "$work/split/probes.csv" || fail "the refused new run changed probes.csv"
+rm "$work/split/checkpoint.h5"
 "$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/split" > "$work/fresh.log" 2>&1 || fail "fresh run exited $?"
-[ ! -e "$work/split/checkpoint.h5" ] || fail "a new run without checkpoints kept the old checkpoint.h5"
 [ "$(ls "$work/split/snapshots" | wc -l)" = "$(grep -c 'Time Value' "$work/split/particles.xdmf")" ] \
   || fail "a new run kept snapshot files of the old one"
 echo "ok"

@@ -18,7 +18,17 @@ void expect_restart_is_exact(const SphConfig &c, int steps_before, int steps_aft
 {
   Simulation run(c);
   for (int k = 0; k < steps_before; ++k) run.step();
+  const auto before = run.probe_values();
   const SimulationState state = run.checkpoint();
+  // The re-sort of the checkpoint moves every field the probes read with its particle (the
+  // pressure too): the same readings, to the round-off of sums taken in another order.
+  const auto after = run.probe_values();
+  ASSERT_EQ(before.size(), after.size());
+  for (std::size_t k = 0; k < before.size(); ++k)
+    {
+      if (std::isnan(before[k]) && std::isnan(after[k])) continue; // a gauge over a dry floor
+      EXPECT_NEAR(after[k], before[k], 1e-9 * (1 + std::abs(before[k]))) << "probe column " << k;
+    }
   Simulation resumed(c);
   resumed.restore(state);
   ASSERT_EQ(resumed.time(), run.time());
@@ -44,7 +54,9 @@ TEST(Checkpoints, DamBreakContinuesBitForBit)
 {
   // The front reaches the right wall at about t = 0.35 s; 500 steps take it past 0.4 s.
   SphConfig c = test_cases::small_dam_break();
-  c.probes = {{"wall", ProbeType::pressure, 1.6, 0.05}, {"gauge", ProbeType::gauge, 1.4, 0.0}};
+  c.probes = {{"wall", ProbeType::pressure, 1.6, 0.05}, {"bottom", ProbeType::pressure, 0.2, 0.0},
+              {"gauge", ProbeType::gauge, 1.4, 0.0}};
+  c.xsph_epsilon = 0.5; // the XSPH correction enters the drift: it must be saved
   expect_restart_is_exact(c, 150, 350);
 }
 
