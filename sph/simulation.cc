@@ -200,7 +200,6 @@ void Simulation::restore(const SimulationState &st)
   for (std::size_t i = 0; i < n; ++i)
     if (ps_.body[i] >= static_cast<std::int32_t>(bodies_.size()))
       throw std::invalid_argument("the checkpoint's walls belong to moving bodies this case does not have");
-  if (ps_.n_fluid == 0) throw std::invalid_argument("the checkpoint holds no fluid");
   time_ = scalar("time");
   dt_ = scalar("dt");
   max_speed_ = scalar("max_speed");

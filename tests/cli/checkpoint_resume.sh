@@ -3,7 +3,8 @@
 # Checkpoints and --resume (Time/Checkpoint interval): the tiny dam break run to 0.3 s in one go,
 # and run to 0.2 s, then resumed to 0.3 s after the rows and a snapshot of a run killed past its
 # checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
-# same snapshot times. Then the refusals (exit code 2, nothing of the folder lost): a resumed run
+# same snapshot times; a run killed with SIGKILL and resumed; a spilled drop (gaps in the ids).
+# Then the refusals (exit code 2, nothing of the folder lost): a resumed run
 # with another parameter, with an end time not after the checkpoint, and without a checkpoint;
 # a new run over a checkpoint (no --resume) is refused; without it, it removes the old snapshots.
 set -u
@@ -45,6 +46,19 @@ kill -KILL $pid 2> /dev/null; wait $pid 2> /dev/null
 run --out "$work/killed" --set "Time/End time=5" --set "Time/Checkpoint interval=0.5" --set "Time/Probe interval=0.002" \
   --set "Time/Snapshot interval=0" --resume > "$work/killed2.log" 2>&1 || fail "resume after SIGKILL exited $?: $(cat "$work/killed2.log")"
 cmp "$work/ref5/probes.csv" "$work/killed/probes.csv" || fail "probes.csv after SIGKILL and resume differs from the one-go run's"
+
+# A drop thrown over the rim of an open tank with a pool in it: taken out before the first
+# checkpoint (gaps in the particle ids), with dummy and with ghost walls; resumed, the same probes.csv.
+for walls in dummy ghost; do
+  drop() { "$hyflume" run "$cases/spilled_drop.prm" --threads 2 --set "Time/Checkpoint interval=0.1" \
+             --set "SPH/Wall model=$walls" --set "Geometry/Fluid/Blocks=0.9, 0.7, 1.1, 0.8; 0, 0, 1.6, 0.2" \
+             --set "Geometry/Fluid/Initial velocity=z > 0.5 ? 8 : 0; z > 0.5 ? 8 : 0" "$@"; }
+  drop --out "$work/drop_ref_$walls" > "$work/drop.log" 2>&1 || fail "spilled drop ($walls) exited $?"
+  grep -q "spilled" "$work/drop_ref_$walls/log.txt" || fail "the drop ($walls) spilled nothing before its checkpoint"
+  drop --out "$work/drop_$walls" --set "Time/End time=0.2" > "$work/drop.log" 2>&1 || fail "first part of the drop ($walls) exited $?"
+  drop --out "$work/drop_$walls" --resume > "$work/drop.log" 2>&1 || fail "resumed drop ($walls) exited $?: $(cat "$work/drop.log")"
+  cmp "$work/drop_ref_$walls/probes.csv" "$work/drop_$walls/probes.csv" || fail "resumed spilled drop ($walls): probes.csv differs"
+done
 
 # Refusals: exit code 2, a message naming the entry, the folder as it was.
 cp "$work/split/probes.csv" "$work/probes.before"
