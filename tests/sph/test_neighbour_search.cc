@@ -210,3 +210,62 @@ TEST(NeighbourRecords, LoadTransposedPutsEachRecordInItsLane)
     }
 }
 #endif
+
+// The water-level gauges' ranges (CellGrid::row_range_along_line, below_row): after the particles
+// have moved by up to the largest displacement between sorts, the ranges of the rows hold every
+// particle within the half width of a line (vertical or tilted), and every particle of the rows
+// below a row lies under that row's bound. Checked with the default skin (0.3, one cell of margin)
+// and a skin of 1.5 (two cells), against a scan of every particle.
+TEST(CellGrid, GaugeRowRangesHoldEveryParticleNearTheLineAfterTheParticlesMoved)
+{
+  const Box box{-0.1, -0.05, 1.3, 0.7};
+  const double R = 0.06;
+  for (double skin : {0.3, 1.5})
+    {
+      ParticleSet ps = random_particles(3000, box, 17, 0.0);
+      CellGrid grid;
+      grid.setup(box, R * (1 + skin), 2);
+      const double move = skin * R;
+      grid.set_max_displacement(move);
+      std::vector<std::uint32_t> perm;
+      grid.sort(ps.x, ps.z, perm);
+      ps.reorder(perm);
+      grid.index_sorted(ps.x, ps.z);
+      std::vector<int> row_at_sort(ps.size());
+      for (std::size_t i = 0; i < ps.size(); ++i) row_at_sort[i] = grid.cell_z(ps.z[i]);
+      // Every particle moves by up to `move` in a random direction (some leave the box: they stay in
+      // their edge cells' ranges, as between sorts).
+      std::mt19937 gen(5);
+      std::uniform_real_distribution<double> ua(0, 2 * M_PI), ur(0, 1);
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        {
+          const double a = ua(gen), r = move * ur(gen);
+          ps.x[i] += r * std::cos(a);
+          ps.z[i] += r * std::sin(a);
+        }
+      for (const double slope : {0.0, 0.3, -0.6})
+        for (const double x0 : {-0.1, 0.4, 1.25})
+          {
+            const double z0 = 0.1, half_width = R * std::sqrt(1 + slope * slope);
+            std::vector<char> in_ranges(ps.size(), 0);
+            for (int iz = 0; iz < grid.nz(); ++iz)
+              {
+                const auto [lo, hi] = grid.row_range_along_line(iz, x0, z0, slope, half_width);
+                for (std::uint32_t j = lo; j < hi; ++j) in_ranges[j] = 1;
+                // Every particle sorted into a row below iz is now under the bound.
+                for (std::size_t j = 0; j < ps.size(); ++j)
+                  {
+                    if (row_at_sort[j] < iz) ASSERT_LT(ps.z[j], grid.below_row(iz)) << "skin " << skin;
+                  }
+              }
+            std::size_t near = 0;
+            for (std::size_t j = 0; j < ps.size(); ++j)
+              if (std::abs(ps.x[j] - (x0 + slope * (ps.z[j] - z0))) < half_width)
+                {
+                  ++near;
+                  EXPECT_TRUE(in_ranges[j]) << "skin " << skin << ", slope " << slope << ", x0 " << x0 << ", particle " << j;
+                }
+            EXPECT_GT(near, 0u);
+          }
+    }
+}
