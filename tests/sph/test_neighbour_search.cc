@@ -255,7 +255,10 @@ TEST(CellGrid, GaugeRowRangesHoldEveryParticleNearTheLineAfterTheParticlesMoved)
                 // Every particle sorted into a row below iz is now under the bound.
                 for (std::size_t j = 0; j < ps.size(); ++j)
                   {
-                    if (row_at_sort[j] < iz) ASSERT_LT(ps.z[j], grid.below_row(iz)) << "skin " << skin;
+                    if (row_at_sort[j] < iz)
+                      {
+                        ASSERT_LT(ps.z[j], grid.below_row(iz)) << "skin " << skin;
+                      }
                   }
               }
             std::size_t near = 0;
