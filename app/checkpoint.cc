@@ -1,6 +1,7 @@
 #include "app/checkpoint.h"
 
 #include "app/case_file.h"
+#include "app/hdf5_quiet.h"
 
 #include <hdf5.h>
 
@@ -129,10 +130,7 @@ Checkpoint read_checkpoint(const std::string &path)
 {
   if (!fs::exists(path))
     throw InputError("no checkpoint '" + path + "' to resume from (a run writes one when its Time/Checkpoint interval is positive)");
-  H5E_auto2_t old_func;
-  void *old_data;
-  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // our messages, not HDF5's stack dump
+  const QuietHdf5Errors quiet; // our messages, not HDF5's stack dump
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   Checkpoint c;
   try
@@ -151,10 +149,8 @@ Checkpoint read_checkpoint(const std::string &path)
   catch (...)
     {
       if (file >= 0) H5Fclose(file);
-      H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
       throw;
     }
-  H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
   return c;
 }
 

@@ -60,12 +60,20 @@ void RunOutput::log(const std::string &line, bool echo)
   if (echo && echo_) std::cout << line << std::endl;
 }
 
+namespace {
+/// The header row of probes.csv: "t,<names...>".
+std::string probes_header(const std::vector<std::string> &names)
+{
+  std::string header = "t";
+  for (const auto &n : names) header += "," + n;
+  return header;
+}
+} // namespace
+
 void RunOutput::open_probes(const std::vector<std::string> &names)
 {
   probes_.open(fs::path(dir_) / "probes.csv");
-  probes_ << "t";
-  for (const auto &n : names) probes_ << ',' << n;
-  probes_ << '\n';
+  probes_ << probes_header(names) << '\n';
   probes_.flush();
 }
 
@@ -74,8 +82,8 @@ void RunOutput::check_probes_resumable(const std::string &directory, const std::
   const fs::path path = fs::path(directory) / "probes.csv";
   std::ifstream in(path);
   if (!in) throw InputError("cannot resume: '" + path.string() + "' is missing");
-  std::string header = "t", line;
-  for (const auto &n : names) header += "," + n;
+  const std::string header = probes_header(names);
+  std::string line;
   if (!std::getline(in, line) || line != header)
     throw InputError("cannot resume: the columns of '" + path.string() + "' are not this case's probes ('" +
                      header + "')");
@@ -86,11 +94,10 @@ void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
   check_probes_resumable(dir_, names);
   const fs::path path = fs::path(dir_) / "probes.csv", tmp = fs::path(dir_) / "probes.csv.tmp";
   std::ifstream in(path);
-  std::string header = "t", line;
-  for (const auto &n : names) header += "," + n;
-  std::getline(in, line);
+  std::string line;
+  std::getline(in, line); // the header, checked above
   std::ofstream out(tmp);
-  out << header << '\n';
+  out << line << '\n';
   // The rows carry t to 10 digits; a row after the checkpoint is at least a time step later.
   while (std::getline(in, line))
     {

@@ -1,5 +1,7 @@
 #include "app/snapshot_writer.h"
 
+#include "app/hdf5_quiet.h"
+
 #include <hdf5.h>
 #include <pugixml.hpp>
 
@@ -75,10 +77,7 @@ void SnapshotWriter::start_series()
 void SnapshotWriter::continue_series(double t)
 {
   entries_.clear();
-  H5E_auto2_t old_func;
-  void *old_data;
-  H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const QuietHdf5Errors quiet; // a broken file ends the series taken over
   // The files are numbered in the order written: take them over while they are before t.
   bool past = false;
   for (std::size_t k = 0;; ++k)
@@ -111,7 +110,6 @@ void SnapshotWriter::continue_series(double t)
       else
         entries_.push_back({time, std::string("snapshots/") + name, static_cast<std::size_t>(n)});
     }
-  H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
   write_index();
 }
 

@@ -149,6 +149,19 @@ void for_each_state_array(ParticleSet &ps, F &&f)
 }
 } // namespace
 
+template <class F>
+void Simulation::for_each_state_scalar(F &&f)
+{
+  RunStatistics &r = stats_;
+  f("time", time_); f("dt", dt_); f("max_speed", max_speed_); f("max_accel", max_accel_);
+  f("last_max_shift", last_max_shift_); f("max_wall_speed", max_wall_speed_); f("damping_loss", damping_loss_);
+  f("steps", r.steps); f("particle_steps", r.particle_steps); f("force_evaluations", r.force_evaluations);
+  f("particle_force_evaluations", r.particle_force_evaluations); f("pair_interactions", r.pair_interactions);
+  f("neighbour_rebuilds", r.neighbour_rebuilds); f("wall_reflections", r.wall_reflections);
+  f("shifting_beyond_limit", r.shifting_beyond_limit); f("splash_floorings", r.splash_floorings);
+  f("spilled_particles", r.spilled_particles); f("spilled_mass", r.spilled_mass);
+}
+
 SimulationState Simulation::checkpoint()
 {
   // The sort is counted as a rebuild, but its time is not the step's (it is the run's, outside it).
@@ -161,17 +174,7 @@ SimulationState Simulation::checkpoint()
     std::transform(v.begin(), v.end(), st.arrays.back().second.begin(),
                    [](auto a) { return static_cast<double>(a); });
   });
-  const RunStatistics &r = stats_;
-  auto count = [](std::size_t c) { return static_cast<double>(c); };
-  st.scalars = {{"time", time_}, {"dt", dt_}, {"max_speed", max_speed_}, {"max_accel", max_accel_},
-                {"last_max_shift", last_max_shift_}, {"max_wall_speed", max_wall_speed_},
-                {"damping_loss", damping_loss_}, {"steps", count(r.steps)},
-                {"particle_steps", count(r.particle_steps)}, {"force_evaluations", count(r.force_evaluations)},
-                {"particle_force_evaluations", count(r.particle_force_evaluations)},
-                {"pair_interactions", count(r.pair_interactions)}, {"neighbour_rebuilds", count(r.neighbour_rebuilds)},
-                {"wall_reflections", count(r.wall_reflections)}, {"shifting_beyond_limit", count(r.shifting_beyond_limit)},
-                {"splash_floorings", count(r.splash_floorings)}, {"spilled_particles", count(r.spilled_particles)},
-                {"spilled_mass", r.spilled_mass}};
+  for_each_state_scalar([&](const char *name, const auto &v) { st.scalars.emplace_back(name, static_cast<double>(v)); });
   return st;
 }
 
@@ -200,27 +203,8 @@ void Simulation::restore(const SimulationState &st)
   for (std::size_t i = 0; i < n; ++i)
     if (ps_.body[i] >= static_cast<std::int32_t>(bodies_.size()))
       throw std::invalid_argument("the checkpoint's walls belong to moving bodies this case does not have");
-  time_ = scalar("time");
-  dt_ = scalar("dt");
-  max_speed_ = scalar("max_speed");
-  max_accel_ = scalar("max_accel");
-  last_max_shift_ = scalar("last_max_shift");
-  max_wall_speed_ = scalar("max_wall_speed");
-  damping_loss_ = scalar("damping_loss");
-  RunStatistics r;
-  auto count = [&](const char *name) { return static_cast<std::size_t>(scalar(name)); };
-  r.steps = count("steps");
-  r.particle_steps = count("particle_steps");
-  r.force_evaluations = count("force_evaluations");
-  r.particle_force_evaluations = count("particle_force_evaluations");
-  r.pair_interactions = count("pair_interactions");
-  r.neighbour_rebuilds = count("neighbour_rebuilds");
-  r.wall_reflections = count("wall_reflections");
-  r.shifting_beyond_limit = count("shifting_beyond_limit");
-  r.splash_floorings = count("splash_floorings");
-  r.spilled_particles = count("spilled_particles");
-  r.spilled_mass = scalar("spilled_mass");
-  stats_ = r;
+  stats_ = RunStatistics{}; // the wall-time sums start afresh
+  for_each_state_scalar([&](const char *name, auto &v) { v = static_cast<std::decay_t<decltype(v)>>(scalar(name)); });
   spill_pending_ = false;
   // The bodies at the checkpoint's time (their walls are placed as the step placed them), then
   // the lists of the checkpoint, which was taken right after a sort: no sort here, so the order

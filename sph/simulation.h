@@ -120,6 +120,10 @@ private:
   void rebuild_neighbours();
   /// The part of rebuild_neighbours() after the sort: cell ranges, ghost sources, wall lists.
   void index_neighbours();
+  /// Calls f(name, member) for each scalar a checkpoint holds (time, step size, the bounds of
+  /// the time-step control, the counters of the run statistics): one list for writing and reading.
+  template <class F>
+  void for_each_state_scalar(F &&f);
   void ensure_neighbours(double dt);
   double stable_time_step();
   void evaluate_full_rates();   // eos, walls, gradient, momentum + continuity

@@ -73,19 +73,9 @@ TEST(Checkpoints, PistonFlumeInARollingTankContinuesBitForBit)
   // Two moving bodies (the tank rolling about its bottom-left corner, a piston paddle in it): the
   // restored walls must be placed where the stopped run had them, with their velocity and
   // acceleration. A damping zone and a gauge in the tank frame too.
-  SphConfig c;
-  c.dp = 0.025;
-  c.tank_length = 3.0;
-  c.tank_height = 0.8;
-  c.fluid_blocks = {{0.3, 0, 3.0, 0.5}};
-  c.sound_speed = 10 * std::sqrt(9.81 * 0.5);
+  SphConfig c = test_cases::piston_flume();
   auto zero = [](double) { return 0.0; };
-  c.wavemaker.type = WavemakerType::piston;
-  c.wavemaker.x0 = 0.3;
-  c.wavemaker.max_excursion = 0.05;
-  c.wavemaker.motion = std::make_shared<FunctionMotion>([](double t) { return 0.05 * std::sin(2.5 * t); }, zero, zero);
   c.tank_motion = std::make_shared<FunctionMotion>(zero, zero, [](double t) { return 0.02 * std::sin(3.0 * t); });
-  c.motion_horizon = 2.0;
   c.damping.x_start = 2.0;
   c.damping.length = 1.0;
   c.probes = {{"gauge", ProbeType::gauge, 1.5, 0.0}};

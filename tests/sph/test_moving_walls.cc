@@ -8,6 +8,7 @@
 //    accelerated frame; the free surface tilts with slope -a/g). This needs the wall acceleration
 //    in the Adami et al. (2012) wall pressure, eq. (27) there: without it the tilt is wrong.
 #include "sph/simulation.h"
+#include "small_cases.h"
 
 #include <gtest/gtest.h>
 
@@ -20,20 +21,9 @@ using namespace hyflume::sph;
 
 TEST(MovingWalls, PistonFollowsTheImposedMotionAndConservesMass)
 {
-  SphConfig c;
-  c.dp = 0.025;
-  c.tank_length = 3.0;
-  c.tank_height = 0.8;
-  c.fluid_blocks = {{0.3, 0, 3.0, 0.5}};
-  c.sound_speed = 10 * std::sqrt(9.81 * 0.5);
   const double a = 0.05, w = 2.5; // stroke 0.1 m
   auto dx = [=](double t) { return a * std::sin(w * t); };
-  auto zero = [](double) { return 0.0; };
-  c.wavemaker.type = WavemakerType::piston;
-  c.wavemaker.x0 = 0.3;
-  c.wavemaker.max_excursion = a;
-  c.wavemaker.motion = std::make_shared<FunctionMotion>(dx, zero, zero);
-  c.motion_horizon = 2.0;
+  const SphConfig c = test_cases::piston_flume(a, w);
   Simulation sim(c);
   const double m0 = sim.integrals().mass;
   const std::size_t n0 = sim.particles().n_fluid;
