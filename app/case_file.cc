@@ -130,10 +130,11 @@ void declare_common(ParameterHandler &prm)
   declare(prm, "Snapshot interval", "0.05", Patterns::Double(0), "s",
           "Interval between particle snapshots (HDF5 + XDMF); 0 writes none.");
   declare(prm, "Checkpoint interval", "0", Patterns::Double(0), "s",
-          "SPH: interval of simulated time between checkpoints (checkpoint.h5 in the output folder, "
+          "Interval of simulated time between checkpoints (checkpoint.h5 in the output folder, "
           "overwritten each time; also written when the run ends or is interrupted), from which "
           "`hyflume run ... --resume` continues; 0 writes none. A run resumed from a checkpoint at a "
-          "multiple of the interval continues bit for bit as the run without the stop would have.");
+          "multiple of the interval continues bit for bit as the run without the stop would have "
+          "(SPH and FNPT alike).");
   prm.leave_subsection();
 
   prm.enter_subsection("Output");
@@ -315,9 +316,6 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration");
   if (!(s.probe_interval > 0))
     refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
-  if (s.checkpoint_interval > 0 && solver != "sph")
-    refuse(path, "Time/Checkpoint interval", "is " + str(s.checkpoint_interval) + " s for the " + solver + " solver",
-           "0: checkpoints are written by the sph solver only");
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 

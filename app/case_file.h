@@ -41,7 +41,7 @@ struct RunSettings
   double end_time = 1.0;
   double probe_interval = 1e-3;
   double snapshot_interval = 0.0;
-  double checkpoint_interval = 0.0; // 0: no checkpoints (SPH only)
+  double checkpoint_interval = 0.0; // 0: no checkpoints
   std::string output_directory; // empty: runs/<name>-<timestamp>
 };
 

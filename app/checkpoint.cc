@@ -2,9 +2,13 @@
 
 #include "app/case_file.h"
 #include "app/hdf5_quiet.h"
+#include "app/run_output.h"
 
 #include <hdf5.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
@@ -14,8 +18,9 @@ namespace hyflume::app {
 namespace fs = std::filesystem;
 
 namespace {
-// One-dimensional datasets of doubles, in two groups: "arrays" (per particle) and "scalars" (one
-// value each); the parameters are the string attribute "parameters" of the file.
+// One-dimensional datasets of doubles, in two groups: "arrays" and "scalars" (one value each);
+// the texts are string attributes of the group "texts", the parameters and the version string
+// attributes of the file.
 void write_doubles(hid_t group, const std::string &name, const std::vector<double> &v, const std::string &file)
 {
   const hsize_t n = v.size();
@@ -27,22 +32,22 @@ void write_doubles(hid_t group, const std::string &name, const std::vector<doubl
   if (!ok) throw std::runtime_error("HDF5: cannot write the dataset " + name + " of " + file);
 }
 
-void write_string_attribute(hid_t file, const char *name, const std::string &text, const std::string &path)
+void write_string_attribute(hid_t file, const std::string &name, const std::string &text, const std::string &path)
 {
   const hid_t str = H5Tcopy(H5T_C_S1);
   H5Tset_size(str, text.size() + 1);
   const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = H5Acreate2(file, name, str, space, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t attr = H5Acreate2(file, name.c_str(), str, space, H5P_DEFAULT, H5P_DEFAULT);
   const bool ok = attr >= 0 && H5Awrite(attr, str, text.c_str()) >= 0;
   if (attr >= 0) H5Aclose(attr);
   H5Sclose(space);
   H5Tclose(str);
-  if (!ok) throw std::runtime_error(std::string("HDF5: cannot write the attribute ") + name + " of " + path);
+  if (!ok) throw std::runtime_error("HDF5: cannot write the attribute " + name + " of " + path);
 }
 
-std::string read_string_attribute(hid_t file, const char *name, const std::string &path)
+std::string read_string_attribute(hid_t file, const std::string &name, const std::string &path)
 {
-  const hid_t attr = H5Aopen(file, name, H5P_DEFAULT);
+  const hid_t attr = H5Aopen(file, name.c_str(), H5P_DEFAULT);
   if (attr < 0) throw InputError("checkpoint '" + path + "' has no attribute '" + name + "'");
   const hid_t type = H5Aget_type(attr);
   std::vector<char> text(H5Tget_size(type) + 1, '\0');
@@ -84,6 +89,81 @@ std::vector<std::pair<std::string, std::vector<double>>> read_group(hid_t file, 
   H5Gclose(group);
   return out;
 }
+/// The string attributes of the group "texts" (checkpoints of SPH runs have none to read).
+std::vector<std::pair<std::string, std::string>> read_texts(hid_t file, const std::string &path)
+{
+  std::vector<std::pair<std::string, std::string>> out;
+  if (H5Lexists(file, "texts", H5P_DEFAULT) <= 0) return out;
+  const hid_t group = H5Gopen2(file, "texts", H5P_DEFAULT);
+  if (group < 0) throw InputError("checkpoint '" + path + "': cannot open its group 'texts'");
+  H5O_info_t info;
+  if (H5Oget_info(group, &info) < 0)
+    {
+      H5Gclose(group);
+      throw InputError("checkpoint '" + path + "': cannot list its group 'texts'");
+    }
+  try
+    {
+      for (hsize_t k = 0; k < info.num_attrs; ++k)
+        {
+          char name[256];
+          if (H5Aget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT) < 0)
+            throw InputError("checkpoint '" + path + "': cannot list its group 'texts'");
+          out.emplace_back(name, read_string_attribute(group, name, path));
+        }
+    }
+  catch (...)
+    {
+      H5Gclose(group);
+      throw;
+    }
+  H5Gclose(group);
+  return out;
+}
+
+/// Every entry of a parameters tree (run.json's "parameters") as "Section/entry" -> value.
+void flatten(const nlohmann::json &j, const std::string &prefix, std::vector<std::pair<std::string, std::string>> &out)
+{
+  for (auto it = j.begin(); it != j.end(); ++it)
+    {
+      const std::string path = prefix.empty() ? it.key() : prefix + "/" + it.key();
+      if (it->is_object())
+        flatten(*it, path, out);
+      else
+        out.emplace_back(path, it->is_string() ? it->get<std::string>() : it->dump());
+    }
+}
+
+/// A resumed run must be the checkpointed one: every parameter the same but those that only say
+/// how far to run and where the outputs go.
+void check_resumable(const CaseFile &cf, const std::string &checkpoint_parameters, const std::string &checkpoint)
+{
+  std::vector<std::pair<std::string, std::string>> now, then;
+  flatten(cf.parameters_json(), "", now);
+  nlohmann::json stored;
+  try
+    {
+      stored = nlohmann::json::parse(checkpoint_parameters);
+    }
+  catch (const std::exception &)
+    {
+      throw InputError("checkpoint '" + checkpoint + "': its parameters are not readable");
+    }
+  flatten(stored, "", then);
+  auto may_differ = [](const std::string &entry) {
+    return entry == "Time/End time" || entry == "Time/Checkpoint interval" || entry == "Output/Directory";
+  };
+  for (const auto &[entry, value] : now)
+    {
+      if (may_differ(entry)) continue;
+      const auto it = std::find_if(then.begin(), then.end(), [&](const auto &e) { return e.first == entry; });
+      const std::string was = it == then.end() ? "(absent)" : it->second;
+      if (was != value)
+        throw InputError("case file '" + cf.path() + "': entry '" + entry + "' is " + value + " here but " + was +
+                         " in the checkpoint '" + checkpoint + "'; a resumed run keeps the checkpointed run's "
+                         "parameters (only Time/End time, Time/Checkpoint interval and Output/Directory may change)");
+    }
+}
 } // namespace
 
 void write_checkpoint(const std::string &directory, const Checkpoint &c)
@@ -94,16 +174,18 @@ void write_checkpoint(const std::string &directory, const Checkpoint &c)
   if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp.string());
   try
     {
-      for (const char *group_name : {"arrays", "scalars"})
+      for (const char *group_name : {"arrays", "scalars", "texts"})
         {
           const hid_t group = H5Gcreate2(file, group_name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
           if (group < 0) throw std::runtime_error("HDF5: cannot create a group in " + tmp.string());
           try
             {
               if (std::string(group_name) == "arrays")
-                for (const auto &[name, v] : c.state.arrays) write_doubles(group, name, v, tmp.string());
+                for (const auto &[name, v] : c.arrays) write_doubles(group, name, v, tmp.string());
+              else if (std::string(group_name) == "scalars")
+                for (const auto &[name, v] : c.scalars) write_doubles(group, name, {v}, tmp.string());
               else
-                for (const auto &[name, v] : c.state.scalars) write_doubles(group, name, {v}, tmp.string());
+                for (const auto &[name, v] : c.texts) write_string_attribute(group, name, v, tmp.string());
             }
           catch (...)
             {
@@ -136,12 +218,13 @@ Checkpoint read_checkpoint(const std::string &path)
   try
     {
       if (file < 0) throw InputError("checkpoint '" + path + "' is not an HDF5 file");
-      c.state.arrays = read_group(file, "arrays", path);
+      c.arrays = read_group(file, "arrays", path);
       for (auto &[name, v] : read_group(file, "scalars", path))
         {
           if (v.size() != 1) throw InputError("checkpoint '" + path + "': scalar '" + name + "' is not one value");
-          c.state.scalars.emplace_back(name, v[0]);
+          c.scalars.emplace_back(name, v[0]);
         }
+      c.texts = read_texts(file, path);
       c.parameters = read_string_attribute(file, "parameters", path);
       c.version = read_string_attribute(file, "version", path);
       H5Fclose(file);
@@ -152,6 +235,37 @@ Checkpoint read_checkpoint(const std::string &path)
       throw;
     }
   return c;
+}
+
+std::optional<Checkpoint> checkpoint_to_resume(const CaseFile &cf, const RunOptions &opt, const std::string &dir)
+{
+  const std::string path = (fs::path(dir) / checkpoint_file_name).string();
+  if (!opt.resume)
+    {
+      if (fs::exists(path))
+        throw InputError("output folder '" + dir + "' holds the checkpoint of an earlier run (" + path +
+                         "): continue it with --resume, or remove the file (or choose another --out) to start afresh");
+      return std::nullopt;
+    }
+  if (opt.output_directory.empty() && cf.settings().output_directory.empty())
+    throw InputError("--resume continues the run in an output folder: give it with --out DIR (or the case "
+                     "file's Output/Directory)");
+  Checkpoint ck = read_checkpoint(path);
+  check_resumable(cf, ck.parameters, path);
+  return ck;
+}
+
+std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
+                         const std::vector<std::string> &probe_names, double t)
+{
+  RunOutput::check_probes_resumable(dir, probe_names);
+  if (!(cf.settings().end_time > t + 1e-12))
+    throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(cf.settings().end_time) +
+                     " s, not after the checkpoint's t = " + std::to_string(t) +
+                     " s (--resume continues to a later end time)");
+  if (ck.version == program_version()) return {};
+  return "note: the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
+         ": the run goes on, but not bit for bit as the stopped one would have";
 }
 
 } // namespace hyflume::app

@@ -1,7 +1,9 @@
 #include "app/fnpt_runner.h"
 
+#include "app/checkpoint.h"
 #include "app/progress.h"
 #include "app/run_output.h"
+#include "app/snapshot_writer.h"
 #include "fnpt/breaking_monitor.h"
 #include "fnpt/field_output.h"
 #include "fnpt/parallel.h"
@@ -24,8 +26,8 @@ namespace hyflume::app {
 
 namespace {
 
-volatile std::sig_atomic_t interrupted = 0;
-extern "C" void on_fnpt_interrupt(int) { interrupted = 1; }
+volatile std::sig_atomic_t interrupted = 0; // the signal that asked the run to stop, 0 none
+extern "C" void on_fnpt_interrupt(int sig) { interrupted = sig; }
 
 std::string num(double v)
 {
@@ -87,9 +89,6 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
 {
   // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
   // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
-  if (opt.resume)
-    throw InputError("case file '" + cf.path() + "': --resume continues SPH runs only (Case/Solver is " +
-                     cf.settings().solver + ")");
   if (opt.threads > 0) fnpt::set_thread_limit(opt.threads);
   const RunSettings &rs = cf.settings();
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
@@ -130,9 +129,34 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   // Every MPI rank runs the same replicated surface and writes the same files: rank 0 writes them
   // to the output folder, the others to a scratch folder removed at the end.
   const int rank = fnpt::mpi_rank();
-  std::string dir = !opt.output_directory.empty() ? opt.output_directory
-                    : !rs.output_directory.empty() ? rs.output_directory
-                                                   : default_run_directory(rs.name);
+  const std::string run_dir = !opt.output_directory.empty() ? opt.output_directory
+                              : !rs.output_directory.empty() ? rs.output_directory
+                                                             : default_run_directory(rs.name);
+  // --resume: the checkpoint of the run in the output folder, checked against this case before
+  // anything is written (every rank reads it and takes its state).
+  fnpt::BreakingMonitor monitor(cfg.monitor, cfg.reference_wave_speed, 1e-3 * cfg.max_depth(),
+                                0.25 * cfg.reference_period);
+  const std::string parameters_text = cf.parameters_json().dump();
+  std::optional<Checkpoint> resumed = checkpoint_to_resume(cf, opt, run_dir);
+  fnpt::SavedState saved; // of the resumed run: the tank's, the monitor's and the runner's sums
+  std::string resume_note;
+  if (resumed)
+    {
+      saved = {resumed->arrays, resumed->scalars, resumed->texts};
+      try
+        {
+          tank->restore(saved);
+          monitor.restore(saved);
+        }
+      catch (const std::invalid_argument &e)
+        {
+          throw InputError("checkpoint '" + (std::filesystem::path(run_dir) / checkpoint_file_name).string() +
+                           "' does not fit this case: " + e.what());
+        }
+      resume_note = check_resume(cf, *resumed, run_dir, probe_names(cfg), tank->time());
+    }
+  const double t_start = tank->time();
+  std::string dir = run_dir;
   if (rank > 0)
     dir = (std::filesystem::temp_directory_path() /
            ("hyflume-" + std::to_string(::getpid()) + "-rank" + std::to_string(rank))).string();
@@ -145,6 +169,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       if (!path.empty()) std::filesystem::remove_all(path, ec);
     }
   } scratch{rank > 0 ? dir : std::string()};
+  // A resumed run continues its files in the output folder; the other ranks' scratch files start afresh.
+  const bool continue_files = resumed && rank == 0;
   RunOutput out(dir);
   if (rank > 0) out.set_echo(false);
   fnpt::FieldWriter fields(dir);
@@ -171,6 +197,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   run["end_time"] = rs.end_time;
   run["outputs"] = {{"probes", "probes.csv"}, {"steps", "steps.csv"}, {"snapshots", fnpt::FieldWriter::index_name},
                     {"log", "log.txt"}};
+  if (rs.checkpoint_interval > 0) run["outputs"]["checkpoint"] = checkpoint_file_name;
+  if (resumed) run["resumed_from"] = {{"time", t_start}, {"checkpoint", checkpoint_file_name}};
   out.write_run_json(run);
 
   std::ostringstream head;
@@ -180,10 +208,19 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   out.log(head.str());
   if (cfg.tank_motion.enabled) out.log("tank motion " + cfg.tank_motion.description + " (solved in the tank frame)");
   for (const auto &zone : cfg.relaxation) out.log(zone.description);
+  if (resumed)
+    {
+      out.log("resumed from " + (std::filesystem::path(run_dir) / checkpoint_file_name).string() + " at t = " +
+              num(t_start) + " s, step " + std::to_string(tank->steps()));
+      if (!resume_note.empty()) out.log(resume_note);
+    }
 
   // Per-step record of the conserved quantities and the monitor (mass and energy every step).
-  std::ofstream steps_csv(std::filesystem::path(dir) / "steps.csv");
-  steps_csv << "t,volume,kinetic_energy,potential_energy,max_slope,x_max_slope,crest_ratio,x_crest,crest_speed,sawtooth,min_jacobian\n";
+  const std::string steps_path = (std::filesystem::path(dir) / "steps.csv").string();
+  if (continue_files) RunOutput::keep_rows_until(steps_path, t_start);
+  std::ofstream steps_csv(steps_path, continue_files ? std::ios::app : std::ios::trunc);
+  if (!continue_files)
+    steps_csv << "t,volume,kinetic_energy,potential_energy,max_slope,x_max_slope,crest_ratio,x_crest,crest_speed,sawtooth,min_jacobian\n";
   auto write_step = [&](const fnpt::MonitorReport &m) {
     const auto e = tank->energy();
     steps_csv << std::setprecision(12) << tank->time() << ',' << tank->volume() << ',' << e.kinetic << ','
@@ -193,26 +230,97 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     steps_csv.flush();
   };
 
-  const double h0 = cfg.max_depth();
-  fnpt::BreakingMonitor monitor(cfg.monitor, cfg.reference_wave_speed, 1e-3 * h0, 0.25 * cfg.reference_period);
-  fnpt::MonitorReport report = monitor_step(monitor, *tank);
-  out.open_probes(probe_names(cfg));
-  out.write_probes(0.0, probe_values(*tank, report));
-  write_step(report);
-  if (rs.snapshot_interval > 0) fields.write(*tank);
-  const double volume0 = tank->volume(), energy0 = tank->energy().total();
+  fnpt::MonitorReport report;
+  // The run's sums over its steps: a resumed run goes on from the checkpoint's.
+  double volume0 = 0, energy0 = 0, max_volume_drift = 0, max_crest_ratio = 0, max_slope = 0, max_sawtooth = 0,
+         min_jacobian = 1, warned = 0;
+  auto for_each_sum = [&](auto &&f) {
+    f("run_volume_initial", volume0);
+    f("run_energy_initial", energy0);
+    f("run_max_volume_drift", max_volume_drift);
+    f("run_max_crest_ratio", max_crest_ratio);
+    f("run_max_slope", max_slope);
+    f("run_max_sawtooth", max_sawtooth);
+    f("run_min_jacobian", min_jacobian);
+    f("run_warned", warned);
+  };
+  if (resumed)
+    {
+      try
+        {
+          for_each_sum([&](const char *name, double &v) { v = saved.scalar(name); });
+        }
+      catch (const std::invalid_argument &e)
+        {
+          throw InputError("checkpoint '" + (std::filesystem::path(run_dir) / checkpoint_file_name).string() +
+                           "' does not fit this case: " + e.what());
+        }
+    }
+  if (continue_files)
+    {
+      out.continue_probes(probe_names(cfg), t_start);
+      std::vector<fnpt::FieldWriter::Entry> kept;
+      for (const KeptSnapshot &k : keep_snapshots_until(dir, "fnpt_", t_start, {"nodes", "cells"}))
+        kept.push_back({k.time, k.file, k.rows[0], k.rows[1]});
+      fields.continue_series(std::move(kept));
+    }
+  else if (resumed)
+    out.open_probes(probe_names(cfg)); // another rank's scratch copy; no evaluation here, as on rank 0
+  else
+    {
+      report = monitor_step(monitor, *tank);
+      volume0 = tank->volume();
+      energy0 = tank->energy().total();
+      out.open_probes(probe_names(cfg));
+      out.write_probes(0.0, probe_values(*tank, report));
+      write_step(report);
+      if (rs.snapshot_interval > 0) fields.write(*tank);
+    }
   const double still_volume = tank->still_water_volume();
-  double max_volume_drift = 0, max_crest_ratio = 0, max_slope = 0, max_sawtooth = 0, min_jacobian = 1;
+  // probes.csv and steps.csv first: their rows up to the checkpoint are on disk before it is. Rank
+  // 0 writes the file; every rank takes the tank's checkpoint (it drops the factorisation, which
+  // every rank must do alike). A checkpoint that cannot be written is logged, and the run goes on.
+  double last_checkpoint = resumed ? t_start : -1;
+  auto write_checkpoint_now = [&] {
+    fnpt::SavedState state = tank->checkpoint();
+    monitor.save(state);
+    for_each_sum([&](const char *name, double v) { state.scalars.emplace_back(name, v); });
+    last_checkpoint = tank->time();
+    if (rank > 0) return;
+    try
+      {
+        out.flush_probes();
+        steps_csv.flush();
+        write_checkpoint(dir, {std::move(state.arrays), std::move(state.scalars), std::move(state.texts),
+                               parameters_text, program_version()});
+      }
+    catch (const std::exception &e)
+      {
+        out.log("warning: checkpoint at t = " + num(tank->time()) + " s not written: " + e.what());
+      }
+  };
 
   const auto t0 = std::chrono::steady_clock::now();
   Progress progress(rs.end_time, out, opt.terminal && rank == 0);
-  double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval;
+  if (resumed) progress.resumed_at(t_start, tank->steps());
+  const double eps = 1e-9 * tank->time_step();
+  double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval, next_checkpoint = rs.checkpoint_interval;
+  // Resumed: the next probe, snapshot and checkpoint times the stopped run had (the same sums).
+  auto advance_past = [eps](double &next, double interval, double t) {
+    if (interval > 0)
+      while (next <= t + eps) next += interval;
+  };
+  advance_past(next_probe, rs.probe_interval, t_start);
+  advance_past(next_snap, rs.snapshot_interval, t_start);
+  advance_past(next_checkpoint, rs.checkpoint_interval, t_start);
   std::string status = "ok", message;
   int code = 0;
   nlohmann::json breaking = nullptr;
-  bool warned = false;
   interrupted = 0;
+  // Ctrl-C, and the SIGTERM of a batch scheduler or `kill`: the run stops after its step, closes
+  // its outputs and writes its checkpoint.
   auto previous = std::signal(SIGINT, on_fnpt_interrupt);
+  auto previous_term = std::signal(SIGTERM, on_fnpt_interrupt);
   try
     {
       while (tank->time() < rs.end_time - 1e-9 * tank->time_step())
@@ -226,21 +334,26 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           max_slope = std::max(max_slope, report.max_slope);
           max_sawtooth = std::max(max_sawtooth, std::max(report.sawtooth_eta, report.sawtooth_phi));
           min_jacobian = std::min(min_jacobian, report.min_jacobian);
-          if (report.status == fnpt::MonitorStatus::warning && !warned)
+          if (report.status == fnpt::MonitorStatus::warning && warned == 0)
             {
               out.log("warning: " + report.message + " (further warnings are in run.json)");
-              warned = true;
+              warned = 1;
             }
           const bool stop = report.status == fnpt::MonitorStatus::breaking && cfg.monitor.stop_on_breaking;
-          if (t >= next_probe - 1e-9 * tank->time_step() || stop)
+          if (t >= next_probe - eps || stop)
             {
               out.write_probes(t, probe_values(*tank, report));
-              while (next_probe <= t + 1e-9 * tank->time_step()) next_probe += rs.probe_interval;
+              advance_past(next_probe, rs.probe_interval, t);
             }
-          if (rs.snapshot_interval > 0 && (t >= next_snap - 1e-9 * tank->time_step() || stop))
+          if (rs.snapshot_interval > 0 && (t >= next_snap - eps || stop))
             {
               fields.write(*tank);
-              while (next_snap <= t + 1e-9 * tank->time_step()) next_snap += rs.snapshot_interval;
+              advance_past(next_snap, rs.snapshot_interval, t);
+            }
+          if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps && !stop)
+            {
+              write_checkpoint_now();
+              advance_past(next_checkpoint, rs.checkpoint_interval, t);
             }
           progress.update(t, tank->steps());
           if (stop)
@@ -259,8 +372,9 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           if (interrupted)
             {
               status = "interrupted";
-              message = "interrupted by the user at t = " + num(t) + " s";
-              code = 130;
+              message = std::string(interrupted == SIGTERM ? "terminated (SIGTERM)" : "interrupted by the user") +
+                        " at t = " + num(t) + " s";
+              code = 128 + interrupted;
               break;
             }
         }
@@ -273,10 +387,14 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       code = 3;
     }
   std::signal(SIGINT, previous);
+  std::signal(SIGTERM, previous_term);
   progress.finish(tank->time(), tank->steps());
+  // The end, or the interrupt, is a checkpoint too (not a failure or a breaking stop: the last
+  // good one stays).
+  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != tank->time()) write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto tm = tank->timings();
-  const double sim = tank->time();
+  const double sim = tank->time(), simulated = sim - t_start;
   double energy_drift = 0;
   try
     {
@@ -290,8 +408,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   run["breaking"] = breaking;
   run["simulated_time"] = sim;
   run["wall_seconds"] = wall;
-  run["wall_seconds_per_simulated_second"] = sim > 0 ? wall / sim : 0.0;
-  run["wall_seconds_per_reference_period"] = sim > 0 ? wall / sim * cfg.reference_period : 0.0;
+  run["wall_seconds_per_simulated_second"] = simulated > 0 ? wall / simulated : 0.0;
+  run["wall_seconds_per_reference_period"] = simulated > 0 ? wall / simulated * cfg.reference_period : 0.0;
   run["steps"] = tank->steps();
   run["dofs"] = tank->n_dofs();
   run["timings"] = {{"assembly", tm.assembly},
@@ -317,7 +435,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   out.write_run_json(run);
   std::ostringstream tail;
   tail << (status == "ok" ? "done" : status) << ": t = " << sim << " s, " << tank->steps() << " steps, " << wall
-       << " s wall (" << (sim > 0 ? wall / sim : 0) << " s per simulated s; assembly " << num(tm.assembly)
+       << " s wall (" << (simulated > 0 ? wall / simulated : 0) << " s per simulated s; assembly " << num(tm.assembly)
        << " s, factorisation " << num(tm.factorization) << " s, solves " << num(tm.solve) << " s)";
   out.log(tail.str());
   if (!message.empty()) out.log(message);

@@ -89,16 +89,16 @@ void RunOutput::check_probes_resumable(const std::string &directory, const std::
                      header + "')");
 }
 
-void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
+void RunOutput::keep_rows_until(const std::string &file, double t)
 {
-  check_probes_resumable(dir_, names);
-  const fs::path path = fs::path(dir_) / "probes.csv", tmp = fs::path(dir_) / "probes.csv.tmp";
+  const fs::path path(file), tmp = fs::path(file + ".tmp");
   std::ifstream in(path);
+  if (!in) throw InputError("cannot resume: '" + path.string() + "' is missing");
   std::string line;
-  std::getline(in, line); // the header, checked above
+  std::getline(in, line); // the header
   std::ofstream out(tmp);
   out << line << '\n';
-  // The rows carry t to 10 digits; a row after the checkpoint is at least a time step later.
+  // The rows carry t to 10 digits or more; a row after the checkpoint is at least a time step later.
   while (std::getline(in, line))
     {
       const double tr = std::strtod(line.c_str(), nullptr);
@@ -108,6 +108,13 @@ void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
   out.close();
   in.close();
   fs::rename(tmp, path);
+}
+
+void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
+{
+  check_probes_resumable(dir_, names);
+  const fs::path path = fs::path(dir_) / "probes.csv";
+  keep_rows_until(path.string(), t);
   probes_.open(path, std::ios::app);
   if (!probes_) throw InputError("cannot append to '" + path.string() + "'");
 }

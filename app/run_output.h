@@ -34,6 +34,9 @@ public:
   /// Throws InputError unless `directory`/probes.csv exists with the header "t,<names...>" (what
   /// continue_probes needs; checked before a resumed run writes anything).
   static void check_probes_resumable(const std::string &directory, const std::vector<std::string> &names);
+  /// Of a CSV file whose first column is t (probes.csv, the FNPT steps.csv): keeps the header and
+  /// the rows up to t, drops the later ones (a resumed run's files continue from its checkpoint).
+  static void keep_rows_until(const std::string &path, double t);
   /// Writes the rows so far to the file (before a checkpoint).
   void flush_probes() { if (probes_.is_open()) probes_.flush(); }
   /// Appends a row; flushed by the next row written a second or more after the last flush, by

@@ -74,42 +74,58 @@ void SnapshotWriter::start_series()
     }
 }
 
-void SnapshotWriter::continue_series(double t)
+std::vector<KeptSnapshot> keep_snapshots_until(const std::string &dir, const std::string &prefix, double t,
+                                               const std::vector<std::string> &datasets)
 {
-  entries_.clear();
+  std::vector<KeptSnapshot> kept;
   const QuietHdf5Errors quiet; // a broken file ends the series taken over
-  // The files are numbered in the order written: take them over while they are before t.
   bool past = false;
   for (std::size_t k = 0;; ++k)
     {
-      char name[64];
-      std::snprintf(name, sizeof name, "particles_%06zu.h5", k);
-      const fs::path path = fs::path(dir_) / "snapshots" / name;
+      char number[16];
+      std::snprintf(number, sizeof number, "%06zu", k);
+      const std::string name = prefix + number + ".h5";
+      const fs::path path = fs::path(dir) / "snapshots" / name;
       if (!fs::exists(path)) break;
-      double time = 0;
-      hsize_t n = 0;
+      KeptSnapshot e{0.0, "snapshots/" + name, {}};
       const hid_t file = past ? -1 : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-      bool readable = false;
+      bool readable = file >= 0;
       if (file >= 0)
         {
           const hid_t attr = H5Aopen(file, "time", H5P_DEFAULT);
-          const hid_t set = H5Dopen2(file, "density", H5P_DEFAULT);
-          if (attr >= 0 && set >= 0)
-            {
-              const hid_t space = H5Dget_space(set);
-              readable = H5Aread(attr, H5T_NATIVE_DOUBLE, &time) >= 0 && H5Sget_simple_extent_dims(space, &n, nullptr) == 1;
-              H5Sclose(space);
-            }
-          if (set >= 0) H5Dclose(set);
+          readable = attr >= 0 && H5Aread(attr, H5T_NATIVE_DOUBLE, &e.time) >= 0;
           if (attr >= 0) H5Aclose(attr);
+          for (const std::string &set_name : datasets)
+            {
+              const hid_t set = readable ? H5Dopen2(file, set_name.c_str(), H5P_DEFAULT) : -1;
+              hsize_t dims[2] = {0, 0};
+              readable = set >= 0;
+              if (set >= 0)
+                {
+                  const hid_t space = H5Dget_space(set);
+                  const int nd = H5Sget_simple_extent_ndims(space);
+                  readable = nd >= 1 && nd <= 2 && H5Sget_simple_extent_dims(space, dims, nullptr) >= 1;
+                  H5Sclose(space);
+                  H5Dclose(set);
+                }
+              e.rows.push_back(static_cast<std::size_t>(dims[0]));
+            }
           H5Fclose(file);
         }
-      past = past || !readable || time > t * (1 + 1e-12) + 1e-12;
+      past = past || !readable || e.time > t * (1 + 1e-12) + 1e-12;
       if (past)
         fs::remove(path);
       else
-        entries_.push_back({time, std::string("snapshots/") + name, static_cast<std::size_t>(n)});
+        kept.push_back(std::move(e));
     }
+  return kept;
+}
+
+void SnapshotWriter::continue_series(double t)
+{
+  entries_.clear();
+  for (const KeptSnapshot &k : keep_snapshots_until(dir_, "particles_", t, {"density"}))
+    entries_.push_back({k.time, k.file, k.rows[0]});
   write_index();
 }
 

@@ -17,6 +17,20 @@ struct ParticleSnapshot
   std::vector<std::uint32_t> id;
 };
 
+/// A snapshot file of a series that a resumed run takes over.
+struct KeptSnapshot
+{
+  double time;
+  std::string file;              // relative to the output folder: snapshots/<prefix>NNNNNN.h5
+  std::vector<std::size_t> rows; // the first dimension of each dataset asked for
+};
+/// The snapshots `dir`/snapshots/<prefix>NNNNNN.h5 of a run resumed at time t, in the order they
+/// were written: those up to t are kept (their "time" attribute and the rows of each of
+/// `datasets`); those after t, and every file from the first unreadable one on, are removed.
+/// Serves the particle snapshots and the FNPT field snapshots alike.
+std::vector<KeptSnapshot> keep_snapshots_until(const std::string &dir, const std::string &prefix, double t,
+                                               const std::vector<std::string> &datasets);
+
 class SnapshotWriter
 {
 public:

@@ -48,50 +48,6 @@ ParticleSnapshot snapshot(const sph::Simulation &sim)
   return s;
 }
 
-/// Every entry of a parameters tree (run.json's "parameters") as "Section/entry" -> value.
-void flatten(const nlohmann::json &j, const std::string &prefix, std::vector<std::pair<std::string, std::string>> &out)
-{
-  for (auto it = j.begin(); it != j.end(); ++it)
-    {
-      const std::string path = prefix.empty() ? it.key() : prefix + "/" + it.key();
-      if (it->is_object())
-        flatten(*it, path, out);
-      else
-        out.emplace_back(path, it->is_string() ? it->get<std::string>() : it->dump());
-    }
-}
-
-/// A resumed run must be the checkpointed one: every parameter the same but those that only say
-/// how far to run and where the outputs go.
-void check_resumable(const CaseFile &cf, const std::string &checkpoint_parameters, const std::string &checkpoint)
-{
-  std::vector<std::pair<std::string, std::string>> now, then;
-  flatten(cf.parameters_json(), "", now);
-  nlohmann::json stored;
-  try
-    {
-      stored = nlohmann::json::parse(checkpoint_parameters);
-    }
-  catch (const std::exception &)
-    {
-      throw InputError("checkpoint '" + checkpoint + "': its parameters are not readable");
-    }
-  flatten(stored, "", then);
-  auto may_differ = [](const std::string &entry) {
-    return entry == "Time/End time" || entry == "Time/Checkpoint interval" || entry == "Output/Directory";
-  };
-  for (const auto &[entry, value] : now)
-    {
-      if (may_differ(entry)) continue;
-      const auto it = std::find_if(then.begin(), then.end(), [&](const auto &e) { return e.first == entry; });
-      const std::string was = it == then.end() ? "(absent)" : it->second;
-      if (was != value)
-        throw InputError("case file '" + cf.path() + "': entry '" + entry + "' is " + value + " here but " + was +
-                         " in the checkpoint '" + checkpoint + "'; a resumed run keeps the checkpointed run's "
-                         "parameters (only Time/End time, Time/Checkpoint interval and Output/Directory may change)");
-    }
-}
-
 } // namespace
 
 int run_sph_case(const CaseFile &cf, const RunOptions &opt)
@@ -123,33 +79,18 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   const std::string checkpoint_path = (std::filesystem::path(dir) / checkpoint_file_name).string();
   const std::string parameters_text = cf.parameters_json().dump();
   std::string resume_note;
-  if (opt.resume)
+  if (const auto ck = checkpoint_to_resume(cf, opt, dir))
     {
-      if (opt.output_directory.empty() && rs.output_directory.empty())
-        throw InputError("--resume continues the run in an output folder: give it with --out DIR (or the case "
-                         "file's Output/Directory)");
-      const Checkpoint ck = read_checkpoint(checkpoint_path);
-      check_resumable(cf, ck.parameters, checkpoint_path);
       try
         {
-          sim->restore(ck.state);
+          sim->restore({ck->arrays, ck->scalars});
         }
       catch (const std::invalid_argument &e)
         {
           throw InputError("checkpoint '" + checkpoint_path + "' does not fit this case: " + e.what());
         }
-      if (ck.version != program_version())
-        resume_note = "note: the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
-                      ": the run goes on, but not bit for bit as the stopped one would have";
-      RunOutput::check_probes_resumable(dir, sim->probe_names());
-      if (!(rs.end_time > sim->time() + 1e-12))
-        throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(rs.end_time) +
-                         " s, not after the checkpoint's t = " + std::to_string(sim->time()) +
-                         " s (--resume continues to a later end time)");
+      resume_note = check_resume(cf, *ck, dir, sim->probe_names(), sim->time());
     }
-  else if (std::filesystem::exists(checkpoint_path))
-    throw InputError("output folder '" + dir + "' holds the checkpoint of an earlier run (" + checkpoint_path +
-                     "): continue it with --resume, or remove the file (or choose another --out) to start afresh");
   const double t_start = sim->time();
   // A resumed run's counters go on from the checkpoint's; its rates are those of this session.
   const sph::RunStatistics at_start = sim->statistics();
@@ -216,7 +157,8 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     try
       {
         out.flush_probes();
-        write_checkpoint(dir, {sim->checkpoint(), parameters_text, program_version()});
+        sph::SimulationState state = sim->checkpoint();
+        write_checkpoint(dir, {std::move(state.arrays), std::move(state.scalars), {}, parameters_text, program_version()});
         last_checkpoint = sim->time();
       }
     catch (const std::exception &e)

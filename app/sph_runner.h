@@ -12,7 +12,7 @@ struct RunOptions
   std::string output_directory; // from --out; overrides the case file
   int threads = 0;              // 0: OpenMP default
   bool terminal = false;        // draw a live progress bar
-  bool resume = false;          // continue from the output folder's checkpoint.h5 (SPH)
+  bool resume = false;          // continue from the output folder's checkpoint.h5
 };
 
 /// Returns the process exit code: 0 done, 3 numerical failure. Throws InputError (exit 2) for

@@ -234,4 +234,84 @@ MonitorReport BreakingMonitor::update(const SurfaceView &s)
   return r;
 }
 
+void BreakingMonitor::save(SavedState &s) const
+{
+  std::vector<double> last_x, seen, length, track_t, track_x;
+  for (const Crest &c : crests_)
+    {
+      last_x.push_back(c.last_x);
+      seen.push_back(c.seen ? 1.0 : 0.0);
+      length.push_back(static_cast<double>(c.track.size()));
+      for (const auto &[t, x] : c.track)
+        {
+          track_t.push_back(t);
+          track_x.push_back(x);
+        }
+    }
+  s.arrays.emplace_back("monitor_crest_last_x", last_x);
+  s.arrays.emplace_back("monitor_crest_seen", seen);
+  s.arrays.emplace_back("monitor_crest_track_length", length);
+  s.arrays.emplace_back("monitor_track_t", track_t);
+  s.arrays.emplace_back("monitor_track_x", track_x);
+  const MonitorReport &w = first_warning_;
+  s.scalars.insert(s.scalars.end(),
+                   {{"monitor_peak_eta", peak_eta_}, {"monitor_peak_phi", peak_phi_},
+                    {"monitor_first_status", static_cast<double>(w.status)}, {"monitor_first_time", w.time},
+                    {"monitor_first_x", w.x}, {"monitor_first_value", w.value},
+                    {"monitor_first_crest_ratio", w.crest_ratio}, {"monitor_first_x_crest", w.x_crest},
+                    {"monitor_first_crest_speed", w.crest_speed}, {"monitor_first_max_slope", w.max_slope},
+                    {"monitor_first_x_max_slope", w.x_max_slope}, {"monitor_first_sawtooth_eta", w.sawtooth_eta},
+                    {"monitor_first_sawtooth_phi", w.sawtooth_phi}, {"monitor_first_min_jacobian", w.min_jacobian},
+                    {"monitor_first_x_min_jacobian", w.x_min_jacobian}});
+  s.texts.emplace_back("monitor_first_criterion", w.criterion);
+  s.texts.emplace_back("monitor_first_message", w.message);
+}
+
+void BreakingMonitor::restore(const SavedState &s)
+{
+  const auto &last_x = s.array("monitor_crest_last_x"), &seen = s.array("monitor_crest_seen"),
+             &length = s.array("monitor_crest_track_length"), &track_t = s.array("monitor_track_t"),
+             &track_x = s.array("monitor_track_x");
+  if (seen.size() != last_x.size() || length.size() != last_x.size() || track_x.size() != track_t.size())
+    throw std::invalid_argument("the checkpoint's crest tracks of the breaking monitor do not fit together");
+  std::vector<Crest> crests(last_x.size());
+  std::size_t at = 0;
+  for (std::size_t k = 0; k < crests.size(); ++k)
+    {
+      crests[k].last_x = last_x[k];
+      crests[k].seen = seen[k] != 0;
+      for (double n = 0; n < length[k]; ++n, ++at)
+        {
+          if (at >= track_t.size())
+            throw std::invalid_argument("the checkpoint's crest tracks of the breaking monitor are cut short");
+          crests[k].track.emplace_back(track_t[at], track_x[at]);
+        }
+    }
+  if (at != track_t.size())
+    throw std::invalid_argument("the checkpoint's crest tracks of the breaking monitor have points left over");
+  const double status = s.scalar("monitor_first_status");
+  if (!(status == 0 || status == 1 || status == 2))
+    throw std::invalid_argument("the checkpoint's monitor status is not 0, 1 or 2");
+  MonitorReport w;
+  w.status = static_cast<MonitorStatus>(static_cast<int>(status));
+  w.time = s.scalar("monitor_first_time");
+  w.x = s.scalar("monitor_first_x");
+  w.value = s.scalar("monitor_first_value");
+  w.crest_ratio = s.scalar("monitor_first_crest_ratio");
+  w.x_crest = s.scalar("monitor_first_x_crest");
+  w.crest_speed = s.scalar("monitor_first_crest_speed");
+  w.max_slope = s.scalar("monitor_first_max_slope");
+  w.x_max_slope = s.scalar("monitor_first_x_max_slope");
+  w.sawtooth_eta = s.scalar("monitor_first_sawtooth_eta");
+  w.sawtooth_phi = s.scalar("monitor_first_sawtooth_phi");
+  w.min_jacobian = s.scalar("monitor_first_min_jacobian");
+  w.x_min_jacobian = s.scalar("monitor_first_x_min_jacobian");
+  w.criterion = s.text("monitor_first_criterion");
+  w.message = s.text("monitor_first_message");
+  crests_ = std::move(crests);
+  peak_eta_ = s.scalar("monitor_peak_eta");
+  peak_phi_ = s.scalar("monitor_peak_phi");
+  first_warning_ = std::move(w);
+}
+
 } // namespace hyflume::fnpt

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "fnpt/config.h"
+#include "fnpt/saved_state.h"
 
 #include <deque>
 #include <string>
@@ -58,6 +59,11 @@ public:
 
   /// The first warning and the breaking detection so far (status ok if none).
   const MonitorReport &first_warning() const { return first_warning_; }
+
+  /// Adds what the monitor remembers (the crest tracks, the largest amplitudes, the first
+  /// warning) to a checkpoint, as entries named monitor_*; restore() takes them back.
+  void save(SavedState &s) const;
+  void restore(const SavedState &s);
 
 private:
   struct Crest

@@ -161,6 +161,12 @@ void FieldWriter::write(const NumericalWaveTank &tank)
   write_index();
 }
 
+void FieldWriter::continue_series(std::vector<Entry> kept)
+{
+  entries_ = std::move(kept);
+  write_index();
+}
+
 void FieldWriter::write_index() const
 {
   const fs::path target = fs::path(dir_) / index_name, tmp = fs::path(dir_) / "fields.xdmf.tmp";

@@ -19,17 +19,21 @@ public:
   /// Writes under `directory` (which must exist, with a snapshots/ sub-folder or not).
   explicit FieldWriter(const std::string &directory);
   void write(const NumericalWaveTank &tank);
+  /// A snapshot of the series a resumed run takes over (its files stay as they are).
+  struct Entry
+  {
+    double time;
+    std::string file; // relative to the directory: snapshots/fnpt_NNNNNN.h5
+    std::size_t nodes, cells;
+  };
+  /// Continues a series with these snapshots written before (the resumed run's next one is
+  /// numbered after them) and rewrites the index.
+  void continue_series(std::vector<Entry> kept);
   std::size_t count() const { return entries_.size(); }
   static constexpr const char *index_name = "fields.xdmf";
 
 private:
   void write_index() const;
-  struct Entry
-  {
-    double time;
-    std::string file;
-    std::size_t nodes, cells;
-  };
   std::string dir_;
   std::vector<Entry> entries_;
 };

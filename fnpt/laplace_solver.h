@@ -63,6 +63,12 @@ public:
   void neumann_load(const std::function<double(double z)> &wavemaker, const std::function<double(double z)> &far_wall,
                     dealii::Vector<double> &f) const;
 
+  /// Forgets the factorisation: the next assembly factorises, as a new solver's first does.
+  void discard_factorization()
+  {
+    factorized_ = false;
+    factorization_current_ = false;
+  }
   /// phi with phi = surface_values on the free surface and the Neumann load f.
   void solve(const std::vector<double> &surface_values, const dealii::Vector<double> &f,
              dealii::Vector<double> &phi) const;

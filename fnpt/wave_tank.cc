@@ -376,6 +376,60 @@ void NumericalWaveTank::step()
   d.finish_step(t + dt);
 }
 
+void NumericalWaveTank::Impl::forget_evaluation()
+{
+  evaluated = phi_t_current = false;
+  phi.reinit(0); // the warm starts of CG (stale factorisation, AMG): none, as in a new tank
+  phi_t.reinit(0);
+  laplace.discard_factorization(); // max_dtn_eigenvalue() may have left one of the still water
+}
+
+SavedState NumericalWaveTank::checkpoint()
+{
+  Impl &d = *impl_;
+  d.forget_evaluation();
+  SavedState s;
+  s.scalars = {{"time", d.t}, {"steps", static_cast<double>(d.steps)}, {"time_step", d.dt},
+               {"history", static_cast<double>(d.history_eta.size())}};
+  s.arrays = {{"eta", d.eta}, {"phis", d.phis}};
+  for (std::size_t k = 0; k < d.history_eta.size(); ++k)
+    {
+      s.arrays.emplace_back("history_eta_" + std::to_string(k), d.history_eta[k]);
+      s.arrays.emplace_back("history_phis_" + std::to_string(k), d.history_phis[k]);
+    }
+  return s;
+}
+
+void NumericalWaveTank::restore(const SavedState &s)
+{
+  Impl &d = *impl_;
+  if (s.scalar("time_step") != d.dt)
+    throw std::invalid_argument("the checkpoint's time step " + fmt(s.scalar("time_step")) + " s is not this tank's " +
+                                fmt(d.dt) + " s");
+  auto sized = [&](const std::string &name) -> const std::vector<double> & {
+    const auto &v = s.array(name);
+    if (v.size() != d.eta.size())
+      throw std::invalid_argument("the checkpoint's array '" + name + "' has " + std::to_string(v.size()) +
+                                  " values for this tank's " + std::to_string(d.eta.size()) + " surface nodes");
+    return v;
+  };
+  const double history = s.scalar("history");
+  if (!(history >= 0 && history <= 3 && history == std::floor(history)))
+    throw std::invalid_argument("the checkpoint's ABM4 history length " + fmt(history) + " is not 0 to 3");
+  d.eta = sized("eta");
+  d.phis = sized("phis");
+  d.history_eta.clear();
+  d.history_phis.clear();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(history); ++k)
+    {
+      d.history_eta.push_back(sized("history_eta_" + std::to_string(k)));
+      d.history_phis.push_back(sized("history_phis_" + std::to_string(k)));
+    }
+  d.t = s.scalar("time");
+  d.steps = static_cast<std::size_t>(s.scalar("steps"));
+  d.forget_evaluation();
+}
+
 double NumericalWaveTank::time() const { return impl_->t; }
 std::size_t NumericalWaveTank::steps() const { return impl_->steps; }
 double NumericalWaveTank::time_step() const { return impl_->dt; }

@@ -16,6 +16,7 @@
 #pragma once
 
 #include "fnpt/config.h"
+#include "fnpt/saved_state.h"
 #include "waves/wave_field.h"
 
 #include <cstddef>
@@ -87,6 +88,15 @@ public:
   NumericalWaveTank &operator=(const NumericalWaveTank &) = delete;
 
   const FnptConfig &config() const;
+
+  /// The state to continue from: the clock, the surface state and the ABM4 history. Taking it
+  /// drops the evaluated state, the factorisation and the warm starts of the iterative solves,
+  /// which a tank restored from it does not have either: the two then continue bit for bit alike
+  /// (the next evaluation refactorises in both).
+  SavedState checkpoint();
+  /// Continues from a checkpoint of a tank with the same configuration (the run's case file checks
+  /// that). Throws std::invalid_argument if the state does not fit this tank.
+  void restore(const SavedState &state);
 
   /// One classical RK4 step. Throws NumericalFailure.
   void step();

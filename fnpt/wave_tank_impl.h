@@ -59,6 +59,9 @@ struct NumericalWaveTank::Impl
   /// Rates of (eta, phis) at time `time` into rate_eta, rate_phis (and everything above).
   void evaluate(double time, const std::vector<double> &eta_s, const std::vector<double> &phis_s);
   void ensure_evaluated();
+  /// Drops the evaluation, the factorisation and the warm starts (checkpoint and restore: the
+  /// next evaluation starts from nothing, as a new tank's does).
+  void forget_evaluation();
   void ensure_phi_t();
   double tank_acceleration_at(double time) const;
   [[noreturn]] void fail(const std::string &what, double x) const;

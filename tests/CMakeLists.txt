@@ -79,6 +79,11 @@ add_test(NAME cli.run_outputs
 add_test(NAME cli.checkpoint_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_resume.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
 set_tests_properties(cli.checkpoint_resume PROPERTIES LABELS "cli")
+# The same for FNPT runs: moving paddle, ABM4, the breaking monitor, two MPI ranks, SIGTERM.
+add_test(NAME cli.fnpt_checkpoint_resume
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fnpt_checkpoint_resume.sh $<TARGET_FILE:hyflume>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
+set_tests_properties(cli.fnpt_checkpoint_resume PROPERTIES LABELS "cli;fnpt" TIMEOUT 180 PROCESSORS 2)
 add_test(NAME cli.list_shows_bundled_cases
          COMMAND $<TARGET_FILE:hyflume> list)
 set_tests_properties(cli.list_shows_bundled_cases PROPERTIES

@@ -4,7 +4,7 @@
 # and run to 0.2 s, then resumed to 0.3 s after the rows and a snapshot of a run killed past its
 # checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
 # same snapshot times; a run killed with SIGKILL and resumed; a spilled drop (gaps in the ids).
-# Then the refusals (FNPT: --resume refused) (exit code 2, nothing of the folder lost): a resumed run
+# Then the refusals (exit code 2, nothing of the folder lost): a resumed run
 # with another parameter, with an end time not after the checkpoint, and without a checkpoint;
 # a new run over a checkpoint (no --resume) is refused; without it, it removes the old snapshots.
 set -u
@@ -79,9 +79,6 @@ mv "$work/probes.moved" "$work/split/probes.csv"
 /usr/bin/python3 -c "import json; assert json.load(open('$work/split/run.json'))['status'] == 'ok'" \
   || fail "a refused resume rewrote run.json"
 [ ! -e "$work/none" ] || fail "a refused resume created its output folder"
-# FNPT runs write no checkpoints: --resume is refused, naming the solver.
-"$hyflume" run "$cases/../../../cases/fnpt_standing_wave.prm" --out "$work/fnpt" --resume > "$work/fnpt.log" 2>&1
-[ $? -eq 2 ] && grep -q "Case/Solver" "$work/fnpt.log" && [ ! -e "$work/fnpt" ] || fail "FNPT --resume: $(cat "$work/fnpt.log")"
 # A new run (no --resume) in that folder is refused while it holds a checkpoint; without the
 # checkpoint it starts afresh and the old snapshots go.
 "$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/split" > "$work/fresh.log" 2>&1
