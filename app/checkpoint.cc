@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
@@ -18,6 +19,9 @@ namespace hyflume::app {
 namespace fs = std::filesystem;
 
 namespace {
+volatile std::sig_atomic_t stop_signal = 0; // the signal that asked the run to stop, 0 none
+extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
+
 // One-dimensional datasets of doubles, in two groups: "arrays" and "scalars" (one value each);
 // the texts are string attributes of the group "texts", the parameters and the version string
 // attributes of the file.
@@ -256,9 +260,12 @@ std::optional<Checkpoint> checkpoint_to_resume(const CaseFile &cf, const RunOpti
 }
 
 std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
-                         const std::vector<std::string> &probe_names, double t)
+                         const std::vector<std::string> &probe_names, double t,
+                         const std::vector<std::pair<std::string, std::string>> &other_csv)
 {
   RunOutput::check_probes_resumable(dir, probe_names);
+  for (const auto &[file, header] : other_csv)
+    RunOutput::check_csv_resumable((fs::path(dir) / file).string(), header, "columns");
   if (!(cf.settings().end_time > t + 1e-12))
     throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(cf.settings().end_time) +
                      " s, not after the checkpoint's t = " + std::to_string(t) +
@@ -266,6 +273,32 @@ std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::st
   if (ck.version == program_version()) return {};
   return "note: the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
          ": the run goes on, but not bit for bit as the stopped one would have";
+}
+
+InputError checkpoint_misfit(const std::string &dir, const std::string &what)
+{
+  return InputError("checkpoint '" + (fs::path(dir) / checkpoint_file_name).string() + "' does not fit this case: " + what);
+}
+
+StopSignals::StopSignals()
+{
+  stop_signal = 0;
+  previous_int_ = std::signal(SIGINT, on_stop_signal);
+  previous_term_ = std::signal(SIGTERM, on_stop_signal);
+}
+
+StopSignals::~StopSignals()
+{
+  std::signal(SIGINT, previous_int_);
+  std::signal(SIGTERM, previous_term_);
+}
+
+int StopSignals::caught() const { return stop_signal; }
+
+std::string StopSignals::message(int signal, double t)
+{
+  return std::string(signal == SIGTERM ? "terminated (SIGTERM)" : "interrupted by the user") + " at t = " +
+         std::to_string(t) + " s";
 }
 
 } // namespace hyflume::app

@@ -38,10 +38,42 @@ Checkpoint read_checkpoint(const std::string &path);
 /// forgotten --resume must not overwrite a long run). Throws InputError.
 std::optional<Checkpoint> checkpoint_to_resume(const CaseFile &cf, const RunOptions &opt, const std::string &dir);
 
-/// Once the solver has taken the checkpoint's state at time t: refuses an end time not after t
-/// and a probes.csv in `dir` without this case's columns (InputError). Returns the note for the
-/// log when the checkpoint was written by another program version (empty if not).
+/// Once the solver has taken the checkpoint's state at time t: refuses an end time not after t,
+/// and a probes.csv in `dir` without this case's columns, or any of `other_csv` (file name in
+/// `dir`, header) missing or with another header (InputError). Returns the note for the log when
+/// the checkpoint was written by another program version (empty if not).
 std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
-                         const std::vector<std::string> &probe_names, double t);
+                         const std::vector<std::string> &probe_names, double t,
+                         const std::vector<std::pair<std::string, std::string>> &other_csv = {});
+/// The refusal of a checkpoint in `dir` whose state does not fit the case (`what`: why).
+InputError checkpoint_misfit(const std::string &dir, const std::string &what);
+
+/// While a run steps, Ctrl-C and SIGTERM (a batch scheduler's, `kill`'s) only note the signal:
+/// the run stops after its step, closes its outputs and writes its checkpoint (exit code 128 +
+/// the signal). The previous handlers come back when the guard goes.
+class StopSignals
+{
+public:
+  StopSignals();
+  ~StopSignals();
+  StopSignals(const StopSignals &) = delete;
+  StopSignals &operator=(const StopSignals &) = delete;
+  /// The signal caught so far (SIGINT, SIGTERM), 0 none.
+  int caught() const;
+  /// What run.json and the log say of a run stopped by `signal` at time t.
+  static std::string message(int signal, double t);
+
+private:
+  void (*previous_int_)(int), (*previous_term_)(int);
+};
+
+/// The next time a run writes at (probes, snapshots, checkpoints: the multiples of `interval`,
+/// summed up as the run goes): `next` moves past t + eps. A resumed run calls it with its start
+/// time and gets the times the stopped run had. Nothing happens for an interval of 0.
+inline void advance_past(double &next, double interval, double t, double eps)
+{
+  if (interval > 0)
+    while (next <= t + eps) next += interval;
+}
 
 } // namespace hyflume::app

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,9 +24,6 @@
 namespace hyflume::app {
 
 namespace {
-
-volatile std::sig_atomic_t interrupted = 0; // the signal that asked the run to stop, 0 none
-extern "C" void on_fnpt_interrupt(int sig) { interrupted = sig; }
 
 std::string num(double v)
 {
@@ -69,6 +65,10 @@ std::vector<double> probe_values(const fnpt::NumericalWaveTank &tank, const fnpt
     }
   return v;
 }
+
+/// The header of steps.csv.
+constexpr const char *steps_header =
+    "t,volume,kinetic_energy,potential_energy,max_slope,x_max_slope,crest_ratio,x_crest,crest_speed,sawtooth,min_jacobian";
 
 fnpt::MonitorReport monitor_step(fnpt::BreakingMonitor &mon, const fnpt::NumericalWaveTank &tank)
 {
@@ -137,23 +137,44 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   fnpt::BreakingMonitor monitor(cfg.monitor, cfg.reference_wave_speed, 1e-3 * cfg.max_depth(),
                                 0.25 * cfg.reference_period);
   const std::string parameters_text = cf.parameters_json().dump();
+  // The run's sums over its steps (run.json): a resumed run goes on from the checkpoint's.
+  double volume0 = 0, energy0 = 0, max_volume_drift = 0, max_crest_ratio = 0, max_slope = 0, max_sawtooth = 0,
+         min_jacobian = 1, warned = 0, ranks = fnpt::mpi_size();
+  auto for_each_sum = [&](auto &&f) {
+    f("run_volume_initial", volume0);
+    f("run_energy_initial", energy0);
+    f("run_max_volume_drift", max_volume_drift);
+    f("run_max_crest_ratio", max_crest_ratio);
+    f("run_max_slope", max_slope);
+    f("run_max_sawtooth", max_sawtooth);
+    f("run_min_jacobian", min_jacobian);
+    f("run_warned", warned);
+    f("run_mpi_ranks", ranks);
+  };
   std::optional<Checkpoint> resumed = checkpoint_to_resume(cf, opt, run_dir);
-  fnpt::SavedState saved; // of the resumed run: the tank's, the monitor's and the runner's sums
   std::string resume_note;
   if (resumed)
     {
-      saved = {resumed->arrays, resumed->scalars, resumed->texts};
+      const fnpt::SavedState saved{resumed->arrays, resumed->scalars, resumed->texts};
       try
         {
           tank->restore(saved);
           monitor.restore(saved);
+          for_each_sum([&](const char *name, double &v) { v = saved.scalar(name); });
         }
       catch (const std::invalid_argument &e)
         {
-          throw InputError("checkpoint '" + (std::filesystem::path(run_dir) / checkpoint_file_name).string() +
-                           "' does not fit this case: " + e.what());
+          throw checkpoint_misfit(run_dir, e.what());
         }
-      resume_note = check_resume(cf, *resumed, run_dir, probe_names(cfg), tank->time());
+      // Read only, on every rank alike: a refusal stops them all before anything is written.
+      resume_note = check_resume(cf, *resumed, run_dir, probe_names(cfg), tank->time(), {{"steps.csv", steps_header}});
+      if (ranks != fnpt::mpi_size())
+        {
+          resume_note += std::string(resume_note.empty() ? "note: " : "; ") + "the checkpoint was written on " +
+                         num(ranks) + " MPI rank(s), this run has " + std::to_string(fnpt::mpi_size()) +
+                         ": with amg or a distributed mesh it goes on to the solver's tolerance, not bit for bit";
+          ranks = fnpt::mpi_size();
+        }
     }
   const double t_start = tank->time();
   std::string dir = run_dir;
@@ -219,8 +240,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   const std::string steps_path = (std::filesystem::path(dir) / "steps.csv").string();
   if (continue_files) RunOutput::keep_rows_until(steps_path, t_start);
   std::ofstream steps_csv(steps_path, continue_files ? std::ios::app : std::ios::trunc);
-  if (!continue_files)
-    steps_csv << "t,volume,kinetic_energy,potential_energy,max_slope,x_max_slope,crest_ratio,x_crest,crest_speed,sawtooth,min_jacobian\n";
+  if (!continue_files) steps_csv << steps_header << '\n';
   auto write_step = [&](const fnpt::MonitorReport &m) {
     const auto e = tank->energy();
     steps_csv << std::setprecision(12) << tank->time() << ',' << tank->volume() << ',' << e.kinetic << ','
@@ -231,43 +251,19 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   };
 
   fnpt::MonitorReport report;
-  // The run's sums over its steps: a resumed run goes on from the checkpoint's.
-  double volume0 = 0, energy0 = 0, max_volume_drift = 0, max_crest_ratio = 0, max_slope = 0, max_sawtooth = 0,
-         min_jacobian = 1, warned = 0;
-  auto for_each_sum = [&](auto &&f) {
-    f("run_volume_initial", volume0);
-    f("run_energy_initial", energy0);
-    f("run_max_volume_drift", max_volume_drift);
-    f("run_max_crest_ratio", max_crest_ratio);
-    f("run_max_slope", max_slope);
-    f("run_max_sawtooth", max_sawtooth);
-    f("run_min_jacobian", min_jacobian);
-    f("run_warned", warned);
-  };
-  if (resumed)
-    {
-      try
-        {
-          for_each_sum([&](const char *name, double &v) { v = saved.scalar(name); });
-        }
-      catch (const std::invalid_argument &e)
-        {
-          throw InputError("checkpoint '" + (std::filesystem::path(run_dir) / checkpoint_file_name).string() +
-                           "' does not fit this case: " + e.what());
-        }
-    }
   if (continue_files)
     {
       out.continue_probes(probe_names(cfg), t_start);
       std::vector<fnpt::FieldWriter::Entry> kept;
       for (const KeptSnapshot &k : keep_snapshots_until(dir, "fnpt_", t_start, {"nodes", "cells"}))
         kept.push_back({k.time, k.file, k.rows[0], k.rows[1]});
-      fields.continue_series(std::move(kept));
+      if (rs.snapshot_interval > 0 || !kept.empty()) fields.continue_series(std::move(kept));
     }
   else if (resumed)
     out.open_probes(probe_names(cfg)); // another rank's scratch copy; no evaluation here, as on rank 0
   else
     {
+      remove_snapshots(dir, "fnpt_"); // an earlier run's, which the index would not list
       report = monitor_step(monitor, *tank);
       volume0 = tank->volume();
       energy0 = tank->energy().total();
@@ -285,14 +281,18 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     fnpt::SavedState state = tank->checkpoint();
     monitor.save(state);
     for_each_sum([&](const char *name, double v) { state.scalars.emplace_back(name, v); });
-    last_checkpoint = tank->time();
-    if (rank > 0) return;
+    if (rank > 0)
+      {
+        last_checkpoint = tank->time();
+        return;
+      }
     try
       {
         out.flush_probes();
         steps_csv.flush();
         write_checkpoint(dir, {std::move(state.arrays), std::move(state.scalars), std::move(state.texts),
                                parameters_text, program_version()});
+        last_checkpoint = tank->time();
       }
     catch (const std::exception &e)
       {
@@ -306,21 +306,13 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   const double eps = 1e-9 * tank->time_step();
   double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval, next_checkpoint = rs.checkpoint_interval;
   // Resumed: the next probe, snapshot and checkpoint times the stopped run had (the same sums).
-  auto advance_past = [eps](double &next, double interval, double t) {
-    if (interval > 0)
-      while (next <= t + eps) next += interval;
-  };
-  advance_past(next_probe, rs.probe_interval, t_start);
-  advance_past(next_snap, rs.snapshot_interval, t_start);
-  advance_past(next_checkpoint, rs.checkpoint_interval, t_start);
+  advance_past(next_probe, rs.probe_interval, t_start, eps);
+  advance_past(next_snap, rs.snapshot_interval, t_start, eps);
+  advance_past(next_checkpoint, rs.checkpoint_interval, t_start, eps);
   std::string status = "ok", message;
   int code = 0;
   nlohmann::json breaking = nullptr;
-  interrupted = 0;
-  // Ctrl-C, and the SIGTERM of a batch scheduler or `kill`: the run stops after its step, closes
-  // its outputs and writes its checkpoint.
-  auto previous = std::signal(SIGINT, on_fnpt_interrupt);
-  auto previous_term = std::signal(SIGTERM, on_fnpt_interrupt);
+  std::optional<StopSignals> signals(std::in_place);
   try
     {
       while (tank->time() < rs.end_time - 1e-9 * tank->time_step())
@@ -343,17 +335,17 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           if (t >= next_probe - eps || stop)
             {
               out.write_probes(t, probe_values(*tank, report));
-              advance_past(next_probe, rs.probe_interval, t);
+              advance_past(next_probe, rs.probe_interval, t, eps);
             }
           if (rs.snapshot_interval > 0 && (t >= next_snap - eps || stop))
             {
               fields.write(*tank);
-              advance_past(next_snap, rs.snapshot_interval, t);
+              advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
           if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps && !stop)
             {
               write_checkpoint_now();
-              advance_past(next_checkpoint, rs.checkpoint_interval, t);
+              advance_past(next_checkpoint, rs.checkpoint_interval, t, eps);
             }
           progress.update(t, tank->steps());
           if (stop)
@@ -369,12 +361,12 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
               code = 3;
               break;
             }
-          if (interrupted)
+          // Under mpirun the signal reaches the ranks at different steps: all stop after the same.
+          if (const int sig = fnpt::max_over_ranks(signals->caught()))
             {
               status = "interrupted";
-              message = std::string(interrupted == SIGTERM ? "terminated (SIGTERM)" : "interrupted by the user") +
-                        " at t = " + num(t) + " s";
-              code = 128 + interrupted;
+              message = StopSignals::message(sig, t);
+              code = 128 + sig;
               break;
             }
         }
@@ -386,8 +378,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       run["failure"] = {{"time", e.time}, {"step", e.step}, {"x", e.x}};
       code = 3;
     }
-  std::signal(SIGINT, previous);
-  std::signal(SIGTERM, previous_term);
+  signals.reset();
   progress.finish(tank->time(), tank->steps());
   // The end, or the interrupt, is a checkpoint too (not a failure or a breaking stop: the last
   // good one stays).

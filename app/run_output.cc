@@ -77,16 +77,18 @@ void RunOutput::open_probes(const std::vector<std::string> &names)
   probes_.flush();
 }
 
-void RunOutput::check_probes_resumable(const std::string &directory, const std::vector<std::string> &names)
+void RunOutput::check_csv_resumable(const std::string &file, const std::string &header, const char *what)
 {
-  const fs::path path = fs::path(directory) / "probes.csv";
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot resume: '" + path.string() + "' is missing");
-  const std::string header = probes_header(names);
+  std::ifstream in(file);
+  if (!in) throw InputError("cannot resume: '" + file + "' is missing");
   std::string line;
   if (!std::getline(in, line) || line != header)
-    throw InputError("cannot resume: the columns of '" + path.string() + "' are not this case's probes ('" +
-                     header + "')");
+    throw InputError("cannot resume: the columns of '" + file + "' are not this case's " + what + " ('" + header + "')");
+}
+
+void RunOutput::check_probes_resumable(const std::string &directory, const std::vector<std::string> &names)
+{
+  check_csv_resumable((fs::path(directory) / "probes.csv").string(), probes_header(names), "probes");
 }
 
 void RunOutput::keep_rows_until(const std::string &file, double t)
@@ -99,7 +101,8 @@ void RunOutput::keep_rows_until(const std::string &file, double t)
   std::ofstream out(tmp);
   out << line << '\n';
   // The rows carry t to 10 digits or more; a row after the checkpoint is at least a time step later.
-  while (std::getline(in, line))
+  // A last row without its newline was cut off by a kill: it goes (its t may be cut short too).
+  while (std::getline(in, line) && !in.eof())
     {
       const double tr = std::strtod(line.c_str(), nullptr);
       if (tr > t * (1 + 1e-9) + 1e-12) break;

@@ -34,6 +34,8 @@ public:
   /// Throws InputError unless `directory`/probes.csv exists with the header "t,<names...>" (what
   /// continue_probes needs; checked before a resumed run writes anything).
   static void check_probes_resumable(const std::string &directory, const std::vector<std::string> &names);
+  /// The same for any CSV file of a run (`what` names its columns in the message).
+  static void check_csv_resumable(const std::string &file, const std::string &header, const char *what);
   /// Of a CSV file whose first column is t (probes.csv, the FNPT steps.csv): keeps the header and
   /// the rows up to t, drops the later ones (a resumed run's files continue from its checkpoint).
   static void keep_rows_until(const std::string &path, double t);

@@ -63,15 +63,20 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   write_index();
 }
 
+void remove_snapshots(const std::string &dir, const std::string &prefix)
+{
+  std::error_code ec;
+  for (const auto &f : fs::directory_iterator(fs::path(dir) / "snapshots", ec))
+    {
+      const std::string name = f.path().filename().string();
+      if (name.rfind(prefix, 0) == 0 && f.path().extension() == ".h5") fs::remove(f.path(), ec);
+    }
+}
+
 void SnapshotWriter::start_series()
 {
   entries_.clear();
-  std::error_code ec;
-  for (const auto &f : fs::directory_iterator(fs::path(dir_) / "snapshots", ec))
-    {
-      const std::string name = f.path().filename().string();
-      if (name.rfind("particles_", 0) == 0 && f.path().extension() == ".h5") fs::remove(f.path(), ec);
-    }
+  remove_snapshots(dir_, "particles_");
 }
 
 std::vector<KeptSnapshot> keep_snapshots_until(const std::string &dir, const std::string &prefix, double t,

@@ -17,6 +17,11 @@ struct ParticleSnapshot
   std::vector<std::uint32_t> id;
 };
 
+/// Removes the snapshot files `dir`/snapshots/<prefix>*.h5 an earlier run left in the folder (a
+/// new run starts its series afresh: they would otherwise mix with its own, and a resumed run
+/// would take them over).
+void remove_snapshots(const std::string &dir, const std::string &prefix);
+
 /// A snapshot file of a series that a resumed run takes over.
 struct KeptSnapshot
 {

@@ -12,16 +12,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <csignal>
+#include <optional>
 #include <filesystem>
 #include <sstream>
 
 namespace hyflume::app {
 
 namespace {
-
-volatile std::sig_atomic_t interrupted = 0; // the signal that asked the run to stop, 0 none
-extern "C" void on_interrupt(int sig) { interrupted = sig; }
 
 ParticleSnapshot snapshot(const sph::Simulation &sim)
 {
@@ -87,7 +84,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
         }
       catch (const std::invalid_argument &e)
         {
-          throw InputError("checkpoint '" + checkpoint_path + "' does not fit this case: " + e.what());
+          throw checkpoint_misfit(dir, e.what());
         }
       resume_note = check_resume(cf, *ck, dir, sim->probe_names(), sim->time());
     }
@@ -199,43 +196,36 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   if (opt.resume) progress.resumed_at(t_start, sim->statistics().steps);
   double next_probe = rs.probe_interval, next_snap = rs.snapshot_interval, next_checkpoint = rs.checkpoint_interval;
   // Resumed: the next probe, snapshot and checkpoint times the stopped run had (the same sums).
-  auto advance_past = [](double &next, double interval, double t) {
-    if (interval > 0)
-      while (next <= t + 1e-12) next += interval;
-  };
-  advance_past(next_probe, rs.probe_interval, t_start);
-  advance_past(next_snap, rs.snapshot_interval, t_start);
-  advance_past(next_checkpoint, rs.checkpoint_interval, t_start);
+  const double eps = 1e-12;
+  advance_past(next_probe, rs.probe_interval, t_start, eps);
+  advance_past(next_snap, rs.snapshot_interval, t_start, eps);
+  advance_past(next_checkpoint, rs.checkpoint_interval, t_start, eps);
   std::string status = "ok", message;
   int code = 0;
-  interrupted = 0;
-  // Ctrl-C, and the SIGTERM of a batch scheduler or `kill`: the run stops after its step, closes
-  // its outputs and writes its checkpoint.
-  auto previous = std::signal(SIGINT, on_interrupt);
-  auto previous_term = std::signal(SIGTERM, on_interrupt);
+  std::optional<StopSignals> signals(std::in_place);
   try
     {
       while (sim->time() < rs.end_time - 1e-12)
         {
           sim->step();
           const double t = sim->time();
-          if (t >= next_probe - 1e-12)
+          if (t >= next_probe - eps)
             {
               const auto tp = std::chrono::steady_clock::now();
               const auto values = sim->probe_values();
               probe_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - tp).count();
               out.write_probes(t, values);
-              while (next_probe <= t + 1e-12) next_probe += rs.probe_interval;
+              advance_past(next_probe, rs.probe_interval, t, eps);
             }
-          if (rs.snapshot_interval > 0 && t >= next_snap - 1e-12)
+          if (rs.snapshot_interval > 0 && t >= next_snap - eps)
             {
               snapshots.write(snapshot(*sim));
-              while (next_snap <= t + 1e-12) next_snap += rs.snapshot_interval;
+              advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
-          if (rs.checkpoint_interval > 0 && t >= next_checkpoint - 1e-12)
+          if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps)
             {
               write_checkpoint_now();
-              advance_past(next_checkpoint, rs.checkpoint_interval, t);
+              advance_past(next_checkpoint, rs.checkpoint_interval, t, eps);
             }
           progress.update(t, sim->statistics().steps);
           if (t >= tenth * rs.end_time / 10 - 1e-12)
@@ -243,12 +233,11 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
               close_tenth(t);
               while (tenth * rs.end_time / 10 <= t + 1e-12) ++tenth;
             }
-          if (interrupted)
+          if (const int sig = signals->caught())
             {
               status = "interrupted";
-              message = std::string(interrupted == SIGTERM ? "terminated (SIGTERM)" : "interrupted by the user") +
-                        " at t = " + std::to_string(t) + " s";
-              code = 128 + interrupted;
+              message = StopSignals::message(sig, t);
+              code = 128 + sig;
               break;
             }
         }
@@ -259,8 +248,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       message = std::string("numerical failure: ") + e.what();
       code = 3;
     }
-  std::signal(SIGINT, previous);
-  std::signal(SIGTERM, previous_term);
+  signals.reset();
   progress.finish(sim->time(), sim->statistics().steps);
   if (code != 0 && rs.snapshot_interval > 0)
     {

@@ -234,6 +234,29 @@ MonitorReport BreakingMonitor::update(const SurfaceView &s)
   return r;
 }
 
+namespace {
+/// The scalars a checkpoint holds of the monitor, listed once for saving and restoring: the
+/// largest amplitudes and the first warning's numbers (its status and texts apart).
+template <class Report, class Value, class F>
+void for_each_saved_scalar(Report &w, Value &peak_eta, Value &peak_phi, F &&f)
+{
+  f("monitor_peak_eta", peak_eta);
+  f("monitor_peak_phi", peak_phi);
+  f("monitor_first_time", w.time);
+  f("monitor_first_x", w.x);
+  f("monitor_first_value", w.value);
+  f("monitor_first_crest_ratio", w.crest_ratio);
+  f("monitor_first_x_crest", w.x_crest);
+  f("monitor_first_crest_speed", w.crest_speed);
+  f("monitor_first_max_slope", w.max_slope);
+  f("monitor_first_x_max_slope", w.x_max_slope);
+  f("monitor_first_sawtooth_eta", w.sawtooth_eta);
+  f("monitor_first_sawtooth_phi", w.sawtooth_phi);
+  f("monitor_first_min_jacobian", w.min_jacobian);
+  f("monitor_first_x_min_jacobian", w.x_min_jacobian);
+}
+} // namespace
+
 void BreakingMonitor::save(SavedState &s) const
 {
   std::vector<double> last_x, seen, length, track_t, track_x;
@@ -253,18 +276,11 @@ void BreakingMonitor::save(SavedState &s) const
   s.arrays.emplace_back("monitor_crest_track_length", length);
   s.arrays.emplace_back("monitor_track_t", track_t);
   s.arrays.emplace_back("monitor_track_x", track_x);
-  const MonitorReport &w = first_warning_;
-  s.scalars.insert(s.scalars.end(),
-                   {{"monitor_peak_eta", peak_eta_}, {"monitor_peak_phi", peak_phi_},
-                    {"monitor_first_status", static_cast<double>(w.status)}, {"monitor_first_time", w.time},
-                    {"monitor_first_x", w.x}, {"monitor_first_value", w.value},
-                    {"monitor_first_crest_ratio", w.crest_ratio}, {"monitor_first_x_crest", w.x_crest},
-                    {"monitor_first_crest_speed", w.crest_speed}, {"monitor_first_max_slope", w.max_slope},
-                    {"monitor_first_x_max_slope", w.x_max_slope}, {"monitor_first_sawtooth_eta", w.sawtooth_eta},
-                    {"monitor_first_sawtooth_phi", w.sawtooth_phi}, {"monitor_first_min_jacobian", w.min_jacobian},
-                    {"monitor_first_x_min_jacobian", w.x_min_jacobian}});
-  s.texts.emplace_back("monitor_first_criterion", w.criterion);
-  s.texts.emplace_back("monitor_first_message", w.message);
+  for_each_saved_scalar(first_warning_, peak_eta_, peak_phi_,
+                        [&](const char *name, double v) { s.scalars.emplace_back(name, v); });
+  s.scalars.emplace_back("monitor_first_status", static_cast<double>(first_warning_.status));
+  s.texts.emplace_back("monitor_first_criterion", first_warning_.criterion);
+  s.texts.emplace_back("monitor_first_message", first_warning_.message);
 }
 
 void BreakingMonitor::restore(const SavedState &s)
@@ -293,24 +309,14 @@ void BreakingMonitor::restore(const SavedState &s)
   if (!(status == 0 || status == 1 || status == 2))
     throw std::invalid_argument("the checkpoint's monitor status is not 0, 1 or 2");
   MonitorReport w;
+  double peak_eta = 0, peak_phi = 0;
+  for_each_saved_scalar(w, peak_eta, peak_phi, [&](const char *name, double &v) { v = s.scalar(name); });
   w.status = static_cast<MonitorStatus>(static_cast<int>(status));
-  w.time = s.scalar("monitor_first_time");
-  w.x = s.scalar("monitor_first_x");
-  w.value = s.scalar("monitor_first_value");
-  w.crest_ratio = s.scalar("monitor_first_crest_ratio");
-  w.x_crest = s.scalar("monitor_first_x_crest");
-  w.crest_speed = s.scalar("monitor_first_crest_speed");
-  w.max_slope = s.scalar("monitor_first_max_slope");
-  w.x_max_slope = s.scalar("monitor_first_x_max_slope");
-  w.sawtooth_eta = s.scalar("monitor_first_sawtooth_eta");
-  w.sawtooth_phi = s.scalar("monitor_first_sawtooth_phi");
-  w.min_jacobian = s.scalar("monitor_first_min_jacobian");
-  w.x_min_jacobian = s.scalar("monitor_first_x_min_jacobian");
   w.criterion = s.text("monitor_first_criterion");
   w.message = s.text("monitor_first_message");
   crests_ = std::move(crests);
-  peak_eta_ = s.scalar("monitor_peak_eta");
-  peak_phi_ = s.scalar("monitor_peak_phi");
+  peak_eta_ = peak_eta;
+  peak_phi_ = peak_phi;
   first_warning_ = std::move(w);
 }
 

@@ -110,6 +110,7 @@ void ensure_parallel_environment()
 
 int mpi_rank() { return mpi_session ? static_cast<int>(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) : 0; }
 int mpi_size() { return mpi_session ? static_cast<int>(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) : 1; }
+int max_over_ranks(int value) { return mpi_size() > 1 ? Utilities::MPI::max(value, MPI_COMM_WORLD) : value; }
 
 void set_thread_limit(unsigned int threads)
 {

@@ -13,6 +13,10 @@ void ensure_parallel_environment();
 /// Rank and size in MPI_COMM_WORLD (0 and 1 before ensure_parallel_environment()).
 int mpi_rank();
 int mpi_size();
+/// The largest of `value` over the ranks (the value itself on one rank). Collective: every rank
+/// calls it at the same point, e.g. to stop every rank after the same step when a signal reached
+/// some of them first.
+int max_over_ranks(int value);
 
 /// Threads of deal.II's task-parallel work (the stiffness assembly, vector operations);
 /// 0: leave the default (all cores, or DEAL_II_NUM_THREADS).

@@ -425,8 +425,12 @@ void NumericalWaveTank::restore(const SavedState &s)
       d.history_eta.push_back(sized("history_eta_" + std::to_string(k)));
       d.history_phis.push_back(sized("history_phis_" + std::to_string(k)));
     }
-  d.t = s.scalar("time");
-  d.steps = static_cast<std::size_t>(s.scalar("steps"));
+  const double time = s.scalar("time"), steps = s.scalar("steps");
+  if (!(std::isfinite(time) && steps >= 0 && steps < 1e15 && steps == std::floor(steps)))
+    throw std::invalid_argument("the checkpoint's time " + fmt(time) + " s or step count " + fmt(steps) +
+                                " is not a finite time and a whole number of steps");
+  d.t = time;
+  d.steps = static_cast<std::size_t>(steps);
   d.forget_evaluation();
 }
 

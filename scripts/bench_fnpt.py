@@ -16,12 +16,14 @@ ranks) and the FNPT/Mesh/Triangulation of --triangulation (replicated, or distri
 parallel::distributed::Triangulation, each rank assembling its own cells; mumps or amg).
 Real-time target (issue 4): the 100-wavelength flume at least as fast as real time, i.e.
 wall seconds per period <= T.
+--checkpoint-periods P writes a checkpoint (Time/Checkpoint interval) every P periods (0: none),
+to measure what checkpoints cost.
 Timing is only meaningful on a quiet machine: the script records the load average before and
 after each run and refuses to start above --max-load unless --force.
 
 usage: /usr/bin/python3 scripts/bench_fnpt.py [--hyflume build/app/hyflume] [--lengths 10,20,50,100] [--intervals 1,8]
        [--periods 5] [--steps-per-period 50] [--threads 1] [--solver umfpack|mumps|amg] [--ranks 1]
-       [--triangulation replicated|distributed]
+       [--triangulation replicated|distributed] [--checkpoint-periods P]
        [--out runs/bench_fnpt/bench.json] [--force]
 """
 import argparse
@@ -49,7 +51,7 @@ LAMBDA = 2 * math.pi / wavenumber(OMEGA, D)
 
 
 def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50, threads=1, solver="cholmod", ranks=1,
-        integrator="rk4", filter_interval=0, triangulation="replicated"):
+        integrator="rk4", filter_interval=0, triangulation="replicated", checkpoint_periods=0):
     length = (n_lambda + 2) * LAMBDA
     cells = int(round((n_lambda + 2) * ppw / 2))  # Q2: two surface nodes per cell
     sets = [f"Geometry/Length={length}", f"FNPT/Mesh/Cells along x={cells}", f"FNPT/Mesh/Cells along z={nz}",
@@ -58,7 +60,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
             "Probes/Gauges=x3h: 3; x12: 12", "Probes/Pressure=", "Probes/Velocity=", "Case/Name=bench_fnpt",
             f"FNPT/Mesh/Refactorisation interval={interval}", f"FNPT/Mesh/Linear solver={solver}",
             f"FNPT/Time stepping/Integrator={integrator}", f"FNPT/Time stepping/Filter interval={filter_interval}",
-            f"FNPT/Mesh/Triangulation={triangulation}"]
+            f"FNPT/Mesh/Triangulation={triangulation}", f"Time/Checkpoint interval={checkpoint_periods * T}"]
     cmd = [hyflume, "run", CASE, "--out", out, "--threads", str(threads)] + sum([["--set", s] for s in sets], [])
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
@@ -73,7 +75,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
     rest = js["wall_seconds"] - tm["assembly"] - tm["factorization"] - tm["solve"]
     return {"wavelengths": n_lambda, "threads": threads, "solver": solver, "mpi_ranks": ranks, "integrator": integrator,
             "triangulation": triangulation,
-            "filter_interval": filter_interval,
+            "filter_interval": filter_interval, "checkpoint_periods": checkpoint_periods,
             "refactorisation_interval": interval, "steps_per_period": steps_per_period,
             "cg_iterations_per_solve": tm.get("cg_iterations", 0) / max(1, tm.get("cg_solves", 0)), "length_m": length, "cells_x": cells, "cells_z": nz, "dofs": js["dofs"],
             "steps": js["steps"], "wall_seconds": js["wall_seconds"],
@@ -105,6 +107,7 @@ def main():
                     help="FNPT/Mesh/Triangulation (distributed: mumps or amg)")
     ap.add_argument("--integrator", default="rk4", choices=["rk4", "abm4"], help="FNPT/Time stepping/Integrator")
     ap.add_argument("--filter-interval", type=int, default=0, help="FNPT/Time stepping/Filter interval")
+    ap.add_argument("--checkpoint-periods", type=float, default=0, help="a checkpoint every this many periods (0: none)")
     ap.add_argument("--force", action="store_true")
     a = ap.parse_args()
     load = os.getloadavg()[0]
@@ -112,13 +115,13 @@ def main():
         raise SystemExit(f"load average {load:.2f}: something else is running; refusing to time (--force)")
     res = {"machine": os.uname().nodename, "cpus": os.cpu_count(), "period": T, "wavelength": LAMBDA,
            "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": a.threads, "solver": a.solver, "mpi_ranks": a.ranks, "integrator": a.integrator,
-           "triangulation": a.triangulation, "load_at_start": load, "runs": []}
+           "triangulation": a.triangulation, "checkpoint_periods": a.checkpoint_periods, "load_at_start": load, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
         for interval in [int(v) for v in a.intervals.split(",")]:
             for n in [int(v) for v in a.lengths.split(",")]:
                 r = run(a.hyflume, os.path.join(tmp, f"l{n}_i{interval}"), n, a.periods, a.ppw, a.nz, interval,
                         a.steps_per_period, a.threads, a.solver, a.ranks, a.integrator, a.filter_interval,
-                        a.triangulation)
+                        a.triangulation, a.checkpoint_periods)
                 print(json.dumps(r))
                 res["runs"].append(r)
     runs = res["runs"]

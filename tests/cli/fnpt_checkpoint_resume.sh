@@ -2,18 +2,22 @@
 # usage: fnpt_checkpoint_resume.sh HYFLUME CASES_DIR
 # Checkpoints and --resume of FNPT runs (Time/Checkpoint interval): each set-up is run in one go
 # and in two parts, the second resumed from the first's checkpoint, and probes.csv and steps.csv
-# must be byte for byte the same, as must the run's sums in run.json (monitor, conservation,
-# steps):
+# must be byte for byte the same, the last checkpoints' arrays and scalars equal to the bit, the
+# field snapshots the same times and values, and the run's sums in run.json (monitor,
+# conservation, steps) the same:
 #  - the piston flume (cases/fnpt_flume_regular.prm, coarse) with the paddle on its moving
-#    position and the factorisation kept for 3 stages, after rows and a field snapshot of a run
-#    killed past its checkpoint were added to its folder (the same snapshot times after);
+#    position and the factorisation kept for 3 stages, in a folder an older run had left its
+#    snapshots in, after rows (one cut off) and a field snapshot of a run killed past its
+#    checkpoint were added;
 #  - the same with the ABM4 integrator (its history of rates);
 #  - the solitary wave on the slope (cases/fnpt_breaking.prm), split after the monitor's first
 #    warning and before the predicted breaking that stops it (exit 3 either way, the same breaking);
 #  - two MPI ranks, distributed mesh, CG + AMG warm-started (the ranks leave no scratch folder);
 #  - a run stopped by SIGTERM (exit 143, a checkpoint at the stop) and resumed: with the default
 #    direct solver a checkpoint changes nothing, so it matches the run that was not stopped.
-# Then the refusals: another mesh, an end time not after the checkpoint (exit 2, the entry named).
+# Then the refusals (exit 2, the entry named, every file of the folder as it was): another mesh,
+# an end time not after the checkpoint, steps.csv missing, and another mesh on two MPI ranks
+# (both ranks stop).
 set -u
 hyflume="$1"; cases="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -28,12 +32,29 @@ same_run() { # one-go and split folders: the same files and sums
   diff <(grep -so 'Time Value="[^"]*"' "$a/fields.xdmf") <(grep -so 'Time Value="[^"]*"' "$b/fields.xdmf") \
     || fail "$b: snapshot times differ"
   /usr/bin/python3 -c "
-import json, sys
-a, b = (json.load(open(f + '/run.json')) for f in sys.argv[1:])
+import glob, json, os, sys
+import h5py, numpy as np
+a, b = sys.argv[1:]
+ja, jb = (json.load(open(f + '/run.json')) for f in (a, b))
 for key in ('monitor', 'conservation', 'steps', 'status', 'breaking', 'snapshots', 'simulated_time'):
-    assert a[key] == b[key], (key, a[key], b[key])
-assert 'resumed_from' in b and 'resumed_from' not in a
-" "$a" "$b" || fail "$b: run.json differs from the one-go run's"
+    assert ja[key] == jb[key], (key, ja[key], jb[key])
+assert 'resumed_from' in jb and 'resumed_from' not in ja
+def same(fa, fb, groups):
+    for g in groups:
+        assert sorted(fa[g].keys()) == sorted(fb[g].keys()), (g, fa[g].keys(), fb[g].keys())
+        for k in fa[g]:
+            assert np.array_equal(fa[g][k][()], fb[g][k][()]), (g, k)
+with h5py.File(a + '/checkpoint.h5') as fa, h5py.File(b + '/checkpoint.h5') as fb:
+    same(fa, fb, ('arrays', 'scalars'))
+    assert dict(fa['texts'].attrs) == dict(fb['texts'].attrs)
+sa, sb = (sorted(glob.glob(f + '/snapshots/fnpt_*.h5')) for f in (a, b))
+assert [os.path.basename(f) for f in sa] == [os.path.basename(f) for f in sb], (sa, sb)
+for x, y in zip(sa, sb):
+    with h5py.File(x) as fa, h5py.File(y) as fb:
+        assert fa.attrs['time'] == fb.attrs['time'] and sorted(fa.keys()) == sorted(fb.keys())
+        for k in fa:
+            assert np.array_equal(fa[k][()], fb[k][()]), (y, k)
+" "$a" "$b" || fail "$b: run.json, the checkpoint or the snapshots differ from the one-go run's"
 }
 split_run() { # name, launcher..., --, case, the split time, the runs' arguments
   local name="$1"; shift
@@ -41,6 +62,11 @@ split_run() { # name, launcher..., --, case, the split time, the runs' arguments
   local case_file="$1" split="$2"; shift 2
   "${launch[@]}" "$hyflume" run "$case_file" --out "$work/$name-one" "$@" > "$work/$name-one.log" 2>&1
   local rc_one=$?
+  if [ -n "${OLDER_RUN:-}" ]; then
+    # An older run without checkpoints in the folder, with more snapshots than the new one writes.
+    "$hyflume" run "$case_file" --out "$work/$name" "$@" --set "Time/Checkpoint interval=0" \
+      --set "Time/Snapshot interval=0.5" > "$work/$name-0.log" 2>&1 || fail "$name: the older run exited $?"
+  fi
   "${launch[@]}" "$hyflume" run "$case_file" --out "$work/$name" "$@" --set "Time/End time=$split" > "$work/$name-1.log" 2>&1 \
     || fail "$name: the first part exited $?: $(tail -3 "$work/$name-1.log")"
   [ -f "$work/$name/checkpoint.h5" ] || fail "$name: no checkpoint.h5 after the first part"
@@ -48,6 +74,7 @@ split_run() { # name, launcher..., --, case, the split time, the runs' arguments
     # What a run killed after its checkpoint leaves: rows and a field snapshot past it.
     for f in probes.csv steps.csv; do
       tail -n +"$(($(wc -l < "$work/$name/$f") + 1))" "$work/$name-one/$f" | head -3 >> "$work/$name/$f"
+      tail -n +"$(($(wc -l < "$work/$name/$f") + 1))" "$work/$name-one/$f" | head -1 | head -c 7 >> "$work/$name/$f"
     done
     local n; n=$(ls "$work/$name/snapshots" | wc -l)
     cp "$work/$name-one/snapshots/fnpt_$(printf %06d "$n").h5" "$work/$name/snapshots/"
@@ -60,7 +87,7 @@ split_run() { # name, launcher..., --, case, the split time, the runs' arguments
 }
 
 flume="$cases/fnpt_flume_regular.prm"
-KILLED_ROWS=1 split_run moving -- "$flume" 4.5 "${coarse[@]}" --set "Time/End time=8" --set "Time/Snapshot interval=2" \
+OLDER_RUN=1 KILLED_ROWS=1 split_run moving -- "$flume" 4.5 "${coarse[@]}" --set "Time/End time=8" --set "Time/Snapshot interval=2" \
   --set "Time/Checkpoint interval=1.5" --set "Wavemaker/Geometry=moving" --set "FNPT/Mesh/Refactorisation interval=3"
 split_run abm4 -- "$flume" 4.5 "${coarse[@]}" --set "Time/End time=8" --set "Time/Snapshot interval=2" \
   --set "Time/Checkpoint interval=1.5" --set "FNPT/Time stepping/Integrator=abm4"
@@ -90,17 +117,25 @@ kill -TERM $pid; wait $pid; rc=$?
 cmp "$work/long-one/probes.csv" "$work/long/probes.csv" || fail "SIGTERM and resume: probes.csv differs from the run not stopped"
 cmp "$work/long-one/steps.csv" "$work/long/steps.csv" || fail "SIGTERM and resume: steps.csv differs from the run not stopped"
 
-# Refusals: exit code 2, the entry named, probes.csv as it was.
-cp "$work/abm4/probes.csv" "$work/probes.before"
-refused() { # what the message must name, then the arguments
+# Refusals: exit code 2, the entry named, every file of the folder as it was.
+folder_sums() { (cd "$work/abm4" && find . -type f | sort | xargs md5sum); }
+folder_sums > "$work/sums.before"
+refused() { # what the message must name, then the launcher and the arguments
   local name="$1"; shift
-  "$hyflume" run "$flume" --out "$work/abm4" "${coarse[@]}" --set "Time/Checkpoint interval=1.5" \
-    --set "FNPT/Time stepping/Integrator=abm4" "$@" --resume > "$work/refused.log" 2>&1
+  local launch=(); while [ "$1" != "--" ]; do launch+=("$1"); shift; done; shift
+  timeout 120 "${launch[@]}" "$hyflume" run "$flume" --out "$work/abm4" "${coarse[@]}" --set "Time/Snapshot interval=2" \
+    --set "Time/Checkpoint interval=1.5" --set "FNPT/Time stepping/Integrator=abm4" "$@" --resume > "$work/refused.log" 2>&1
   local rc=$?
-  [ $rc -eq 2 ] || fail "resume with $* exited $rc, expected 2"
+  [ $rc -eq 2 ] || fail "resume with $* exited $rc, expected 2: $(tail -3 "$work/refused.log")"
   grep -q "$name" "$work/refused.log" || fail "message does not name $name: $(cat "$work/refused.log")"
+  folder_sums | diff "$work/sums.before" - > /dev/null || fail "a refused resume ($*) changed the folder"
 }
-refused "FNPT/Mesh/Cells along x" --set "Time/End time=10" --set "FNPT/Mesh/Cells along x=80"
-refused "Time/End time" --set "Time/End time=6"
-cmp "$work/probes.before" "$work/abm4/probes.csv" || fail "a refused resume changed probes.csv"
+refused "FNPT/Mesh/Cells along x" -- --set "Time/End time=10" --set "FNPT/Mesh/Cells along x=80"
+refused "Time/End time" -- --set "Time/End time=6"
+refused "FNPT/Mesh/Cells along x" mpirun -np 2 -- --set "Time/End time=10" --set "FNPT/Mesh/Cells along x=80" \
+  --set "FNPT/Mesh/Linear solver=mumps"
+mv "$work/abm4/steps.csv" "$work/steps.moved"
+folder_sums > "$work/sums.before"
+refused "steps.csv" -- --set "Time/End time=10"
+mv "$work/steps.moved" "$work/abm4/steps.csv"
 echo "ok"
