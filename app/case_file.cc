@@ -7,10 +7,14 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace hyflume::app {
@@ -105,6 +109,42 @@ WaveTheoryEntries read_wave_theory_entries(dealii::ParameterHandler &prm)
 
 } // namespace internal
 
+/// Edit distance of two names, ignoring case (for "did you mean").
+static std::size_t name_distance(const std::string &a, const std::string &b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j)
+        {
+          const std::size_t up = row[j];
+          const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                            std::tolower(static_cast<unsigned char>(b[j - 1]));
+          row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+          diagonal = up;
+        }
+    }
+  return row[b.size()];
+}
+
+/// "; did you mean 'X'?" for the declared name nearest to `name`, if it is near enough.
+std::string did_you_mean(const std::string &name, const std::vector<std::string> &declared)
+{
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, name.size() / 3) + 1;
+  for (const auto &d : declared)
+    if (const std::size_t k = name_distance(name, d); k < best_distance)
+      {
+        best = d;
+        best_distance = k;
+      }
+  return best.empty() ? std::string() : "; did you mean '" + best + "'?";
+}
+
+
 namespace {
 
 void declare_common(ParameterHandler &prm)
@@ -124,11 +164,11 @@ void declare_common(ParameterHandler &prm)
   prm.leave_subsection();
 
   prm.enter_subsection("Time");
-  declare(prm, "End time", "1", Patterns::Double(), "s", "Simulated duration, from t = 0.");
-  declare(prm, "Probe interval", "0.001", Patterns::Double(), "s",
+  declare(prm, "End time", "1", Patterns::Double(0), "s", "Simulated duration, from t = 0 (positive).");
+  declare(prm, "Probe interval", "0.001", Patterns::Double(0), "s",
           "Interval between rows of probes.csv (a row is written at the first step past each multiple).");
   declare(prm, "Snapshot interval", "0.05", Patterns::Double(0), "s",
-          "Interval between particle snapshots (HDF5 + XDMF); 0 writes none.");
+          "Interval between snapshots (HDF5 + XDMF; SPH: the particles, FNPT: the fields on the mesh); 0 writes none.");
   declare(prm, "Checkpoint interval", "0", Patterns::Double(0), "s",
           "Interval of simulated time between checkpoints (checkpoint.h5 in the output folder, "
           "overwritten each time; also written when the run ends or is interrupted), from which "
@@ -183,6 +223,130 @@ void collect_entries(const nlohmann::ordered_json &node, const std::string &pref
       else
         collect_entries(*it, path, out);
     }
+}
+
+/// What the handler declares, by section path ("" the top, "SPH/Time stepping"): its
+/// subsections and its entries with their pattern descriptions.
+struct DeclaredSection
+{
+  std::vector<std::string> sections, entries;
+  std::map<std::string, std::string> pattern;
+};
+
+void collect_sections(const nlohmann::ordered_json &node, const std::string &prefix,
+                      std::map<std::string, DeclaredSection> &out)
+{
+  DeclaredSection &here = out[prefix];
+  for (auto it = node.begin(); it != node.end(); ++it)
+    {
+      if (!it->is_object()) continue;
+      if (it->contains("value") && (*it)["value"].is_string())
+        {
+          here.entries.push_back(it.key());
+          if (it->contains("pattern_description") && (*it)["pattern_description"].is_string())
+            here.pattern[it.key()] = (*it)["pattern_description"].get<std::string>();
+        }
+      else
+        {
+          here.sections.push_back(it.key());
+          collect_sections(*it, prefix.empty() ? it.key() : prefix + "/" + it.key(), out); // std::map: `here` stays valid
+        }
+    }
+}
+
+/// The case file read line by line against what the solver declares, before deal.II parses it:
+/// a misspelt section or entry, or a value its pattern refuses, is reported with the file, the
+/// line, the entry's whole path, what is allowed and the nearest declared name. (The prm syntax:
+/// `subsection NAME` ... `end`, `set NAME = VALUE`, `#` comments, `\` continues a line.)
+void check_case_text(const std::string &path, ParameterHandler &prm, const std::string &solver)
+{
+  std::ostringstream js;
+  prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
+  std::map<std::string, DeclaredSection> declared;
+  collect_sections(nlohmann::ordered_json::parse(js.str()), "", declared);
+  auto join = [](const std::vector<std::string> &v, const std::string &sep) {
+    std::string out;
+    for (const auto &x : v) out += (out.empty() ? "" : sep) + x;
+    return out;
+  };
+  std::ifstream in(path);
+  std::vector<std::string> stack;
+  std::vector<int> opened_at;
+  std::string physical, logical;
+  int line_number = 0, first_line = 0;
+  while (std::getline(in, physical))
+    {
+      ++line_number;
+      if (logical.empty()) first_line = line_number;
+      if (const auto hash = physical.find('#'); hash != std::string::npos) physical.erase(hash);
+      const std::string piece = internal::trim(physical);
+      if (!piece.empty() && piece.back() == '\\')
+        {
+          logical += piece.substr(0, piece.size() - 1) + " ";
+          continue;
+        }
+      logical = internal::trim(logical + piece);
+      const std::string text = logical;
+      logical.clear();
+      if (text.empty()) continue;
+      const std::string where = "case file '" + path + "', line " + std::to_string(first_line) + ": ";
+      const std::string section = join(stack, "/");
+      const DeclaredSection &here = declared[section];
+      const auto space = text.find_first_of(" \t");
+      const std::string keyword = text.substr(0, space), rest = space == std::string::npos ? "" : internal::trim(text.substr(space));
+      if (keyword == "subsection")
+        {
+          if (std::find(here.sections.begin(), here.sections.end(), rest) == here.sections.end())
+            throw InputError(where + "section '" + (section.empty() ? rest : section + "/" + rest) +
+                             "' is not declared for solver " + solver + did_you_mean(rest, here.sections) +
+                             " (sections " + (section.empty() ? "at the top" : "in " + section) + ": " +
+                             (here.sections.empty() ? std::string("none") : join(here.sections, ", ")) + ")");
+          stack.push_back(rest);
+          opened_at.push_back(first_line);
+        }
+      else if (keyword == "end" && rest.empty())
+        {
+          if (stack.empty()) throw InputError(where + "'end' closes no subsection");
+          stack.pop_back();
+          opened_at.pop_back();
+        }
+      else if (keyword == "set")
+        {
+          const auto eq = rest.find('=');
+          if (eq == std::string::npos) throw InputError(where + "'" + text + "' is not of the form 'set NAME = VALUE'");
+          const std::string name = internal::trim(rest.substr(0, eq)), value = internal::trim(rest.substr(eq + 1));
+          const std::string entry = section.empty() ? name : section + "/" + name;
+          if (std::find(here.entries.begin(), here.entries.end(), name) == here.entries.end())
+            throw InputError(where + "entry '" + entry + "' is not declared for solver " + solver +
+                             did_you_mean(name, here.entries) + " (`hyflume doc --solver " + solver +
+                             "` lists every entry; " + (section.empty() ? "at the top" : "in " + section) + ": " +
+                             (here.entries.empty() ? std::string("none") : join(here.entries, ", ")) + ")");
+          // The value against the entry's own pattern: set in the handler, which parse_input
+          // then sets again from the file.
+          bool matches = true;
+          for (const auto &sub : stack) prm.enter_subsection(sub);
+          try
+            {
+              prm.set(name, value);
+            }
+          catch (const dealii::ExceptionBase &)
+            {
+              matches = false;
+            }
+          for (std::size_t k = 0; k < stack.size(); ++k) prm.leave_subsection();
+          if (!matches)
+            {
+              const auto p = here.pattern.find(name);
+              throw InputError(where + "entry '" + entry + "' is '" + value + "'; allowed: " +
+                               (p == here.pattern.end() ? std::string("see `hyflume doc --solver ") + solver + "`" : p->second));
+            }
+        }
+      else if (keyword != "include")
+        throw InputError(where + "'" + text + "' is neither 'subsection NAME', 'set NAME = VALUE' nor 'end'");
+    }
+  if (!stack.empty())
+    throw InputError("case file '" + path + "': subsection '" + join(stack, "/") + "' opened on line " +
+                     std::to_string(opened_at.back()) + " has no 'end'");
 }
 
 } // namespace
@@ -245,6 +409,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
         }
       declare_common(prm);
       hooks->declare(prm);
+      check_case_text(path, prm, solver);
       prm.parse_input(path, "", false);
     }
   catch (const InputError &)
@@ -271,11 +436,20 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     for (const Override &o : overrides)
       {
         bool known = false;
-        for (const auto &e : entries) known = known || e.first == o.path;
+        std::vector<std::string> paths;
+        for (const auto &e : entries)
+          {
+            known = known || e.first == o.path;
+            paths.push_back(e.first);
+          }
         if (!known)
           throw InputError("--set '" + o.path + "=" + o.value + "': no entry '" + o.path +
-                           "' is declared for solver " + solver + " (run `hyflume check " + path +
-                           "` for the list)");
+                           "' is declared for solver " + solver + did_you_mean(o.path, paths) +
+                           " (`hyflume doc --solver " + solver + "` lists every entry)");
+        if (o.path == "Case/Solver" && o.value != solver)
+          throw InputError("--set '" + o.path + "=" + o.value + "': the solver is read from the case file '" + path +
+                           "' (" + solver + " there), before the entries it declares; write a case file for the " +
+                           o.value + " solver instead");
         std::vector<std::string> parts;
         std::stringstream ss(o.path);
         for (std::string s; std::getline(ss, s, '/');) parts.push_back(s);
@@ -293,6 +467,29 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
       }
   }
 
+  try
+    {
+      read_settings_and_config(d, path, solver, *hooks);
+    }
+  catch (const InputError &e)
+    {
+      // A refused value that a --set gave: say so (the message names the case file).
+      std::string msg = e.what();
+      for (const Override &o : overrides)
+        if (msg.find("entry '" + o.path + "'") != std::string::npos)
+          {
+            msg += " (the value comes from --set '" + o.path + "=" + o.value + "')";
+            break;
+          }
+      throw InputError(msg);
+    }
+  return cf;
+}
+
+void CaseFile::read_settings_and_config(Impl &d, const std::string &path, const std::string &solver,
+                                        const internal::SolverHooks &hooks)
+{
+  ParameterHandler &prm = d.prm;
   RunSettings &s = d.settings;
   s.solver = solver;
   prm.enter_subsection("Case");
@@ -319,13 +516,12 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 
-  d.config = hooks->read(prm, path, s);
-  d.derived = hooks->derived(d.config);
+  d.config = hooks.read(prm, path, s);
+  d.derived = hooks.derived(d.config);
 
   std::ostringstream js;
   prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
   d.tree = nlohmann::ordered_json::parse(js.str());
-  return cf;
 }
 
 nlohmann::json CaseFile::parameters_json() const
@@ -376,7 +572,12 @@ std::string CaseFile::describe() const
 std::string CaseFile::reference_markdown(const std::string &solver)
 {
   const internal::SolverHooks *hooks = internal::find_solver(solver);
-  if (!hooks) throw InputError("no solver named '" + solver + "'");
+  if (!hooks)
+    {
+      std::string names;
+      for (const auto &h : internal::solver_hooks()) names += (names.empty() ? "" : ", ") + std::string(h.name);
+      throw InputError("no solver named '" + solver + "'; allowed: " + names);
+    }
   ParameterHandler prm;
   declare_common(prm);
   hooks->declare(prm);

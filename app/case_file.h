@@ -18,6 +18,10 @@
 
 namespace hyflume::app {
 
+namespace internal {
+struct SolverHooks;
+}
+
 /// Bad input: the run is refused (exit code 2). The message names the file, the entry and what
 /// is allowed.
 class InputError : public std::runtime_error
@@ -33,6 +37,10 @@ struct Override
   std::string value;
 };
 Override parse_override(const std::string &text);
+
+/// "; did you mean 'X'?" for the name in `declared` nearest to `name` (ignoring case), or empty
+/// if none is near: for messages about a misspelt entry, section or case name.
+std::string did_you_mean(const std::string &name, const std::vector<std::string> &declared);
 
 /// Settings common to every solver.
 struct RunSettings
@@ -79,6 +87,9 @@ private:
   CaseFile();
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  /// The second half of load(): the common settings and the solver's configuration, checked.
+  static void read_settings_and_config(Impl &d, const std::string &path, const std::string &solver,
+                                       const internal::SolverHooks &hooks);
 };
 
 } // namespace hyflume::app

@@ -526,7 +526,8 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   const double dx_node = L / (c.cells_x * c.fe_degree);
   const bool abm4 = c.integrator == TimeIntegrator::abm4;
   const double bound = fnpt::stability_bound(dx_node, c.gravity, c.integrator);
-  if (c.time_step > 0)
+  const bool time_step_given = c.time_step > 0;
+  if (time_step_given)
     {
       if (c.time_step > bound)
         refuse(file, "FNPT/Time stepping/Time step",
@@ -537,8 +538,14 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   else
     c.time_step = std::min(c.reference_period / steps_per_period, 0.6 * bound);
   if (c.time_step > c.end_time)
-    refuse(file, "FNPT/Time stepping/Time step", "is " + str(c.time_step) + " s, longer than the run (" + str(c.end_time) + " s)",
-           "a time step below Time/End time");
+    {
+      if (time_step_given)
+        refuse(file, "FNPT/Time stepping/Time step", "is " + str(c.time_step) + " s, longer than the run (" + str(c.end_time) + " s)",
+               "a time step below Time/End time");
+      refuse(file, "Time/End time", "is " + str(c.end_time) + " s, shorter than one time step (" + str(c.time_step) +
+                                        " s, from FNPT/Time stepping/Steps per period and the stability bound)",
+             "an end time of at least one time step");
+    }
   if (c.filter_interval > 0 && c.fe_degree > 2)
     refuse(file, "FNPT/Time stepping/Filter interval", "is " + str(c.filter_interval) + " with element degree " + str(c.fe_degree),
            "0 for degree 3 and 4 (their surface nodes are not equispaced; the 5-point filter assumes they are)");

@@ -192,6 +192,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   } scratch{rank > 0 ? dir : std::string()};
   // A resumed run continues its files in the output folder; the other ranks' scratch files start afresh.
   const bool continue_files = resumed && rank == 0;
+  if (!resumed) remove_earlier_run_outputs(dir);
   RunOutput out(dir);
   if (rank > 0) out.set_echo(false);
   fnpt::FieldWriter fields(dir);
@@ -218,7 +219,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   run["end_time"] = rs.end_time;
   run["outputs"] = {{"probes", "probes.csv"}, {"steps", "steps.csv"}, {"snapshots", fnpt::FieldWriter::index_name},
                     {"log", "log.txt"}};
-  if (rs.checkpoint_interval > 0) run["outputs"]["checkpoint"] = checkpoint_file_name;
+  if (rs.checkpoint_interval > 0 || resumed) run["outputs"]["checkpoint"] = checkpoint_file_name;
   if (resumed) run["resumed_from"] = {{"time", t_start}, {"checkpoint", checkpoint_file_name}};
   out.write_run_json(run);
 
@@ -234,6 +235,9 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       out.log("resumed from " + (std::filesystem::path(run_dir) / checkpoint_file_name).string() + " at t = " +
               num(t_start) + " s, step " + std::to_string(tank->steps()));
       if (!resume_note.empty()) out.log(resume_note);
+      if (!(rs.checkpoint_interval > 0))
+        out.log("note: Time/Checkpoint interval is 0 here: no checkpoints along the way; the checkpoint is "
+                "written again when this part ends or is interrupted");
     }
 
   // Per-step record of the conserved quantities and the monitor (mass and energy every step).
@@ -263,7 +267,6 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     out.open_probes(probe_names(cfg)); // another rank's scratch copy; no evaluation here, as on rank 0
   else
     {
-      remove_snapshots(dir, "fnpt_"); // an earlier run's, which the index would not list
       report = monitor_step(monitor, *tank);
       volume0 = tank->volume();
       energy0 = tank->energy().total();
@@ -382,7 +385,9 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   progress.finish(tank->time(), tank->steps());
   // The end, or the interrupt, is a checkpoint too (not a failure or a breaking stop: the last
   // good one stays).
-  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != tank->time()) write_checkpoint_now();
+  // A resumed run brings the checkpoint up to its end even without an interval of its own, so that
+  // the next --resume does not go back to the old one and drop this part's rows.
+  if ((rs.checkpoint_interval > 0 || resumed) && code != 3 && last_checkpoint != tank->time()) write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto tm = tank->timings();
   const double sim = tank->time(), simulated = sim - t_start;

@@ -35,13 +35,19 @@ std::string cases_directory()
   return HYFLUME_CASES_DIR;
 }
 
-/// A case given by name ("dambreak_zhou") resolves to the bundled case file.
+/// A case given by name ("dambreak_zhou") resolves to the bundled case file. Neither a file nor
+/// a bundled case: refused, with the nearest bundled name.
 std::string resolve_case(const std::string &arg)
 {
   if (fs::exists(arg)) return arg;
   const fs::path bundled = fs::path(cases_directory()) / (arg + ".prm");
   if (fs::exists(bundled)) return bundled.string();
-  return arg;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto &e : fs::directory_iterator(cases_directory(), ec))
+    if (e.path().extension() == ".prm") names.push_back(e.path().stem().string());
+  throw InputError("case file '" + arg + "' does not exist, and no bundled case is named '" + fs::path(arg).stem().string() +
+                   "'" + did_you_mean(fs::path(arg).stem().string(), names) + " (`hyflume list` lists the bundled cases)");
 }
 
 std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
@@ -56,7 +62,7 @@ std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
 int main(int argc, char **argv)
 {
   CLI::App app{"hyflume " + program_version() +
-               ": coupled FNPT-SPH numerical wave flume (standalone delta-SPH in this version)"};
+               ": numerical wave flume with a delta-SPH and an FNPT (deal.II) solver, each standalone in this version"};
   app.set_version_flag("--version", program_version());
   app.require_subcommand(1);
 
@@ -66,7 +72,8 @@ int main(int argc, char **argv)
 
   auto *run = app.add_subcommand("run", "Run a case and write its outputs");
   run->add_option("case", case_path, "Case file (.prm) or the name of a bundled case")->required();
-  run->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable)");
+  run->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable; one value each)")
+    ->allow_extra_args(false);
   run->add_option("--out", out_dir, "Output folder (default: Output/Directory, else runs/<name>-<time>)");
   bool resume = false;
   run->add_flag("--resume", resume,
@@ -76,7 +83,8 @@ int main(int argc, char **argv)
 
   auto *check = app.add_subcommand("check", "Validate a case and print every resolved parameter");
   check->add_option("case", case_path, "Case file (.prm) or the name of a bundled case")->required();
-  check->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable)");
+  check->add_option("--set", sets, "Override an entry: \"Section/Subsection/entry=value\" (repeatable; one value each)")
+    ->allow_extra_args(false);
 
   auto *list = app.add_subcommand("list", "List the bundled cases");
 
@@ -104,7 +112,7 @@ int main(int argc, char **argv)
 
   std::string doc_solver = "sph";
   auto *doc = app.add_subcommand("doc", "Print the case-file reference of a solver (Markdown)");
-  doc->add_option("--solver", doc_solver, "Solver whose sections to describe");
+  doc->add_option("--solver", doc_solver, "Solver whose sections to describe: sph (the default) or fnpt");
 
   try
     {

@@ -63,20 +63,22 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   write_index();
 }
 
-void remove_snapshots(const std::string &dir, const std::string &prefix)
+void remove_earlier_run_outputs(const std::string &dir)
 {
   std::error_code ec;
   for (const auto &f : fs::directory_iterator(fs::path(dir) / "snapshots", ec))
     {
       const std::string name = f.path().filename().string();
-      if (name.rfind(prefix, 0) == 0 && f.path().extension() == ".h5") fs::remove(f.path(), ec);
+      if ((name.rfind("particles_", 0) == 0 || name.rfind("fnpt_", 0) == 0) && f.path().extension() == ".h5")
+        fs::remove(f.path(), ec);
     }
+  for (const char *file : {"particles.xdmf", "fields.xdmf", "steps.csv"}) fs::remove(fs::path(dir) / file, ec);
 }
 
 void SnapshotWriter::start_series()
 {
   entries_.clear();
-  remove_snapshots(dir_, "particles_");
+  remove_earlier_run_outputs(dir_);
 }
 
 std::vector<KeptSnapshot> keep_snapshots_until(const std::string &dir, const std::string &prefix, double t,

@@ -404,7 +404,12 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
       }
     catch (const std::exception &e)
       {
-        refuse(file, entry, std::string("cannot be used: ") + e.what(), "a CSV file of numbers (t, value)");
+        std::error_code ec;
+        const auto where = std::filesystem::weakly_canonical(resolve(name), ec);
+        refuse(file, entry,
+               std::string("cannot be used: ") + e.what() + " (the path '" + name + "' is taken relative to the case file's folder: " +
+                 (ec ? resolve(name) : where.string()) + ")",
+               "a CSV file of numbers (t, value)");
       }
   };
   double fluid_top_at = 0; // top of the fluid, for the default wavemaker depth

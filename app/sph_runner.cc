@@ -112,7 +112,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   run["threads"] = threads;
   run["end_time"] = rs.end_time;
   run["outputs"] = {{"probes", "probes.csv"}, {"snapshots", "particles.xdmf"}, {"log", "log.txt"}};
-  if (rs.checkpoint_interval > 0) run["outputs"]["checkpoint"] = checkpoint_file_name;
+  if (rs.checkpoint_interval > 0 || opt.resume) run["outputs"]["checkpoint"] = checkpoint_file_name;
   if (opt.resume) run["resumed_from"] = {{"time", t_start}, {"checkpoint", checkpoint_file_name}};
   out.write_run_json(run);
 
@@ -132,6 +132,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       out.log("resumed from " + checkpoint_path + " at t = " + std::to_string(t_start) + " s, step " +
               std::to_string(sim->statistics().steps));
       if (!resume_note.empty()) out.log(resume_note);
+      if (!(rs.checkpoint_interval > 0))
+        out.log("note: Time/Checkpoint interval is 0 here: no checkpoints along the way; the checkpoint is "
+                "written again when this part ends or is interrupted");
       out.continue_probes(sim->probe_names(), t_start);
       snapshots.continue_series(t_start);
     }
@@ -256,7 +259,9 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   // The end, or the interrupt, is a checkpoint too (not a failure: the last good one stays).
   // After the snapshot: the checkpoint re-sorts the particles.
-  if (rs.checkpoint_interval > 0 && code != 3 && last_checkpoint != sim->time()) write_checkpoint_now();
+  // A resumed run brings the checkpoint up to its end even without an interval of its own, so that
+  // the next --resume does not go back to the old one and drop this part's rows.
+  if ((rs.checkpoint_interval > 0 || opt.resume) && code != 3 && last_checkpoint != sim->time()) write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto &st = sim->statistics();
   run["status"] = status;

@@ -88,13 +88,17 @@ MonitorReport BreakingMonitor::update(const SurfaceView &s)
         r.x_max_slope = x[j];
       }
   // 2dx content relative to the largest amplitude seen so far (a standing wave passes through
-  // eta = 0 twice a period; the instantaneous peak is no scale then).
+  // eta = 0 twice a period; the instantaneous peak is no scale then), and to no less than 1 % of
+  // the depth (phi~: that times the wave speed): at the first steps of a wavemaker, with eta of
+  // 1e-6 to 1e-3 m, the ratio of two small numbers would warn of a sawtooth of no consequence.
   for (std::size_t j = 0; j < n; ++j) peak_eta_ = std::max(peak_eta_, std::abs(eta[j]));
-  if (peak_eta_ > 0) r.sawtooth_eta = SurfaceOperators::high_frequency_content(eta) / peak_eta_;
+  const double floor_eta = 10 * min_crest_, floor_phi = floor_eta * wave_speed_;
+  r.sawtooth_eta = SurfaceOperators::high_frequency_content(eta) / std::max(peak_eta_, floor_eta);
   if (s.phis)
     {
       for (double v : *s.phis) peak_phi_ = std::max(peak_phi_, std::abs(v));
-      if (peak_phi_ > 0) r.sawtooth_phi = SurfaceOperators::high_frequency_content(*s.phis) / peak_phi_;
+      if (std::max(peak_phi_, floor_phi) > 0)
+        r.sawtooth_phi = SurfaceOperators::high_frequency_content(*s.phis) / std::max(peak_phi_, floor_phi);
     }
 
   // Crests and their tracks.

@@ -9,7 +9,8 @@
 //  - Geometric: the surface slope max |eta_x|; about 30 deg is the onset without surface tension
 //    (McAllister et al. 2023), and the sigma mesh loses accuracy near 45 deg.
 //  - Sawtooth: the 2dx content (SurfaceOperators::high_frequency_content) of eta and phi~ over
-//    the largest |eta|, |phi~| seen so far.
+//    the largest |eta|, |phi~| seen so far (at least 10 x the crest-height threshold, and that times
+//    the wave speed for phi~).
 //  - Mesh: minimum det J of the sigma map (= smallest column depth / h0).
 #pragma once
 

@@ -6,6 +6,13 @@ usage: plot_probes.py RUN_DIR [--out DIR]
 Writes RUN_DIR/pictures/probes.png (every named probe against time), energy.png (mass and energy
 budget) and, for the bundled validation cases, comparison figures with the reference data from
 ../shared/refdata: dambreak_zhou -> pressure_P1_P2.png; dambreak_martin_moyce -> surge_front.png.
+
+FNPT runs (run.json: parameters -> Case -> Solver = fnpt, or a probes.csv without the SPH columns
+mass and internal_energy): probes.png holds the gauges, pressure and velocity probes (NAME_u,
+NAME_w); energy.png the kinetic, potential and total energy as written; monitor.png the volume,
+paddle position, largest slope, crest ratio, sawtooth indicator and smallest Jacobian. The
+reference comparisons are for SPH cases and are not drawn for FNPT runs. Energy or monitor
+columns that a probes.csv lacks are left out of their figure.
 """
 import argparse
 import os
@@ -21,6 +28,85 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from refdata import probes, refdata, run_info  # noqa: E402
 
 BUILTIN = ("mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed")
+# the global columns of an FNPT run's probes.csv (after t, before the gauges and probes)
+FNPT_BUILTIN = ("volume", "kinetic_energy", "potential_energy", "paddle_x", "max_slope", "crest_ratio",
+                "sawtooth", "min_jacobian")
+FNPT_MONITOR = (("volume", "volume"), ("paddle_x", "paddle x [m]"), ("max_slope", "max slope"),
+                ("crest_ratio", "crest ratio"), ("sawtooth", "sawtooth"), ("min_jacobian", "min Jacobian"))
+PROG = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "plot_probes.py"
+
+
+def fail(msg):
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def warn(msg):
+    print(f"{PROG}: warning: {msg}", file=sys.stderr)
+
+
+def solver_of(info, d):
+    """'fnpt' or 'sph': run.json's parameters -> Case -> Solver, else told by the columns."""
+    try:
+        s = info["parameters"]["Case"]["Solver"].strip().lower()
+        if s in ("sph", "fnpt"):
+            return s
+    except (KeyError, TypeError, AttributeError):
+        pass
+    if "mass" in d or "internal_energy" in d:
+        return "sph"
+    return "fnpt" if ("volume" in d or "min_jacobian" in d) else "sph"
+
+
+def save_energy(fig, ax, out):
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy per unit width [J/m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "energy.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_energy_sph(d, out):
+    terms = [c for c in ("kinetic_energy", "potential_energy", "internal_energy") if c in d]
+    if not terms:
+        warn("probes.csv has no energy columns: no energy.png")
+        return
+    fig, ax = plt.subplots(figsize=(8, 4))
+    e0 = sum(d[c][0] for c in terms)
+    for c in terms:
+        ax.plot(d["t"], d[c] - (d[c][0] if c == "potential_energy" else 0), label=c + (" - initial" if c == "potential_energy" else ""))
+    ax.plot(d["t"], sum(d[c] for c in terms) - e0, "k", label="total - initial")
+    save_energy(fig, ax, out)
+
+
+def plot_energy_fnpt(d, out):
+    terms = [c for c in ("kinetic_energy", "potential_energy") if c in d]
+    if not terms:
+        warn("probes.csv has no energy columns: no energy.png")
+        return
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for c in terms:
+        ax.plot(d["t"], d[c], label=c)
+    if len(terms) == 2:
+        ax.plot(d["t"], d["kinetic_energy"] + d["potential_energy"], "k", label="total")
+    save_energy(fig, ax, out)
+
+
+def plot_monitor_fnpt(d, out):
+    cols = [(c, lab) for c, lab in FNPT_MONITOR if c in d]
+    if not cols:
+        return
+    fig, axes = plt.subplots(len(cols), 1, figsize=(9, 1.6 * len(cols) + 0.6), sharex=True, squeeze=False)
+    for ax, (c, lab) in zip(axes[:, 0], cols):
+        ax.plot(d["t"], d[c], lw=0.8)
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "monitor.png"), dpi=110)
+    plt.close(fig)
 
 
 def fluid_block(info):
@@ -91,14 +177,34 @@ def plot_martin_moyce(d, info, out):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_dir")
-    ap.add_argument("--out", default="")
+    ap.add_argument("--out", default="", metavar="DIR", help="output folder (default RUN_DIR/pictures)")
     a = ap.parse_args()
-    d = probes(a.run_dir)
-    info = run_info(a.run_dir)
+    if not os.path.isdir(a.run_dir):
+        fail(f"no run folder '{a.run_dir}'")
+    path = os.path.join(a.run_dir, "probes.csv")
+    if not os.path.isfile(path):
+        fail(f"no probes.csv in '{a.run_dir}'")
+    try:
+        d = probes(a.run_dir)
+    except IndexError:
+        fail(f"{path} is empty")
+    except (OSError, ValueError) as e:
+        fail(f"cannot read {path}: {e}")
+    if "t" not in d:
+        fail(f"{path} has no column 't'")
+    if len(d["t"]) == 0:
+        fail(f"{path} has no rows yet")
+    try:
+        info = run_info(a.run_dir)
+    except (OSError, ValueError) as e:
+        warn(f"cannot read run.json ({e}): no reference comparisons")
+        info = {}
+    solver = solver_of(info, d)
     out = a.out or os.path.join(a.run_dir, "pictures")
     os.makedirs(out, exist_ok=True)
+    builtin = FNPT_BUILTIN if solver == "fnpt" else BUILTIN
     # a pressure probe's wetted fraction (Probes/Write wetted fraction) goes on its probe's panel
-    named = [c for c in d if c != "t" and c not in BUILTIN and not (c.endswith("_wet") and c[:-4] in d)]
+    named = [c for c in d if c != "t" and c not in builtin and not (c.endswith("_wet") and c[:-4] in d)]
     if named:
         fig, axes = plt.subplots(len(named), 1, figsize=(9, 2.2 * len(named)), sharex=True, squeeze=False)
         for ax, c in zip(axes[:, 0], named):
@@ -114,23 +220,20 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(out, "probes.png"), dpi=110)
         plt.close(fig)
-    fig, ax = plt.subplots(figsize=(8, 4))
-    e0 = d["kinetic_energy"][0] + d["potential_energy"][0] + d["internal_energy"][0]
-    for c in ("kinetic_energy", "potential_energy", "internal_energy"):
-        ax.plot(d["t"], d[c] - (d[c][0] if c == "potential_energy" else 0), label=c + (" - initial" if c == "potential_energy" else ""))
-    ax.plot(d["t"], d["kinetic_energy"] + d["potential_energy"] + d["internal_energy"] - e0, "k", label="total - initial")
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("energy per unit width [J/m]")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "energy.png"), dpi=110)
-    plt.close(fig)
-    case = info.get("case", "")
-    if case.startswith("dambreak_zhou"):
-        plot_zhou(d, info, out)
-    if case.startswith("dambreak_martin_moyce"):
-        plot_martin_moyce(d, info, out)
+    if solver == "fnpt":
+        plot_energy_fnpt(d, out)
+        plot_monitor_fnpt(d, out)
+    else:
+        plot_energy_sph(d, out)
+        case = info.get("case", "")
+        for prefix, plot, name in (("dambreak_zhou", plot_zhou, "pressure_P1_P2.png"),
+                                   ("dambreak_martin_moyce", plot_martin_moyce, "surge_front.png")):
+            if case.startswith(prefix):
+                try:
+                    plot(d, info, out)
+                except (KeyError, IndexError, ValueError, OSError) as e:
+                    plt.close("all")
+                    warn(f"no {name}: the comparison with the reference data failed ({type(e).__name__}: {e})")
     print(f"wrote probe plots to {out}")
 
 

@@ -47,6 +47,17 @@ run --out "$work/killed" --set "Time/End time=5" --set "Time/Checkpoint interval
   --set "Time/Snapshot interval=0" --resume > "$work/killed2.log" 2>&1 || fail "resume after SIGKILL exited $?: $(cat "$work/killed2.log")"
 cmp "$work/ref5/probes.csv" "$work/killed/probes.csv" || fail "probes.csv after SIGKILL and resume differs from the one-go run's"
 
+# Resumed without an interval of its own, a run still brings the checkpoint up to its end: a
+# second resume goes on from there and keeps the rows of the first (the same probes.csv as the
+# one-go run to 0.3 s).
+run --out "$work/noint" --set "Time/End time=0.1" > "$work/noint.log" 2>&1 || fail "first part to 0.1 s exited $?"
+"$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/noint" --set "Time/End time=0.2" --resume \
+  > "$work/noint2.log" 2>&1 || fail "resume to 0.2 s without an interval exited $?"
+grep -q "no checkpoints along the way" "$work/noint2.log" || fail "the resume without an interval does not say so"
+run --out "$work/noint" --set "Time/End time=0.3" --resume > "$work/noint3.log" 2>&1 || fail "second resume exited $?"
+grep -q "at t = 0.2" "$work/noint3.log" || fail "the second resume did not go on from 0.2 s: $(grep resumed "$work/noint3.log")"
+cmp "$work/ref/probes.csv" "$work/noint/probes.csv" || fail "two resumes, the first without an interval: probes.csv differs"
+
 # A drop thrown over the rim of an open tank with a pool in it: taken out before the first
 # checkpoint (gaps in the particle ids), with dummy and with ghost walls; resumed, the same probes.csv.
 for walls in dummy ghost; do

@@ -14,7 +14,8 @@
 #    warning and before the predicted breaking that stops it (exit 3 either way, the same breaking);
 #  - two MPI ranks, distributed mesh, CG + AMG warm-started (the ranks leave no scratch folder);
 #  - a run stopped by SIGTERM (exit 143, a checkpoint at the stop) and resumed: with the default
-#    direct solver a checkpoint changes nothing, so it matches the run that was not stopped.
+#    direct solver a checkpoint changes nothing, so it matches the run that was not stopped;
+#  - a new run in a folder where earlier runs of either solver left snapshots: they go.
 # Then the refusals (exit 2, the entry named, every file of the folder as it was): another mesh,
 # an end time not after the checkpoint, steps.csv missing, and another mesh on two MPI ranks
 # (both ranks stop).
@@ -138,4 +139,13 @@ mv "$work/abm4/steps.csv" "$work/steps.moved"
 folder_sums > "$work/sums.before"
 refused "steps.csv" -- --set "Time/End time=10"
 mv "$work/steps.moved" "$work/abm4/steps.csv"
+# A new run in a folder an SPH run (or an older FNPT run) had written to: their snapshots and
+# indices go, so that neither ParaView nor the scripts show them as this run's.
+mkdir -p "$work/reused/snapshots"
+for f in snapshots/particles_000000.h5 snapshots/fnpt_000009.h5 particles.xdmf; do echo old > "$work/reused/$f"; done
+"$hyflume" run "$flume" --out "$work/reused" "${coarse[@]}" --set "Time/End time=1" --set "Time/Snapshot interval=0.5" \
+  > "$work/reused.log" 2>&1 || fail "run in a reused folder exited $?"
+[ ! -e "$work/reused/particles.xdmf" ] && [ ! -e "$work/reused/snapshots/particles_000000.h5" ] \
+  && [ ! -e "$work/reused/snapshots/fnpt_000009.h5" ] || fail "a new run kept an earlier run's snapshots: $(ls -R "$work/reused")"
+[ "$(ls "$work/reused/snapshots" | wc -l)" = 3 ] || fail "a new run in a reused folder: $(ls "$work/reused/snapshots")"
 echo "ok"
