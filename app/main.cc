@@ -94,6 +94,7 @@ int main(int argc, char **argv)
          ref_x0 = 0, ref_tend = 10, ref_dt = 0.01;
   int ref_modes = 50, ref_mode = 1;
   auto *ref = app.add_subcommand("reference", "Print an analytic wave field at a point as CSV (t, eta, u, w, p)");
+  ref->option_defaults()->always_capture_default(); // --help shows each option's default
   ref->add_option("field", ref_field, "sloshing | standing | airy | stokes2 | solitary")->required()
     ->check(CLI::IsMember({"sloshing", "standing", "airy", "stokes2", "solitary"}));
   ref->add_option("--length", ref_L, "tank length L [m] (sloshing, standing)");
