@@ -141,7 +141,7 @@ std::string did_you_mean(const std::string &name, const std::vector<std::string>
         best = d;
         best_distance = k;
       }
-  return best.empty() ? std::string() : "; did you mean '" + best + "'?";
+  return best.empty() || best == name ? std::string() : "; did you mean '" + best + "'?";
 }
 
 
@@ -254,99 +254,130 @@ void collect_sections(const nlohmann::ordered_json &node, const std::string &pre
     }
 }
 
-/// The case file read line by line against what the solver declares, before deal.II parses it:
-/// a misspelt section or entry, or a value its pattern refuses, is reported with the file, the
-/// line, the entry's whole path, what is allowed and the nearest declared name. (The prm syntax:
-/// `subsection NAME` ... `end`, `set NAME = VALUE`, `#` comments, `\` continues a line.)
-void check_case_text(const std::string &path, ParameterHandler &prm, const std::string &solver)
+/// The message for a case file that deal.II's ParameterHandler refused (`raw`: deal.II's own
+/// text). The file is read again line by line, the way ParameterHandler::parse_input and
+/// scan_line of deal.II 9.4 read it (each line trimmed; a trailing backslash joins the next line
+/// to it with nothing between, before comments are cut; then '#' comments cut, tabs made spaces;
+/// the keywords subsection/SUBSECTION, set/SET, end/END, include/INCLUDE), and the first line at
+/// fault is described with the file, the line, the entry's whole path, its pattern, and for a
+/// misspelt name the nearest declared one and the names allowed there. `prm` (null: the solver
+/// is not known yet, the structure alone is checked) holds the declarations; values are tried on
+/// it, which does not matter since the file is refused. Returns `raw` if no line is found at fault.
+std::string case_file_error(const std::string &path, ParameterHandler *prm, const std::string &solver,
+                            const std::string &raw)
 {
-  std::ostringstream js;
-  prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
   std::map<std::string, DeclaredSection> declared;
-  collect_sections(nlohmann::ordered_json::parse(js.str()), "", declared);
+  if (prm)
+    {
+      std::ostringstream js;
+      prm->print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
+      collect_sections(nlohmann::ordered_json::parse(js.str()), "", declared);
+    }
   auto join = [](const std::vector<std::string> &v, const std::string &sep) {
     std::string out;
     for (const auto &x : v) out += (out.empty() ? "" : sep) + x;
     return out;
   };
-  std::ifstream in(path);
+  auto trim = [](const std::string &t) {
+    std::size_t a = 0, b = t.size();
+    while (a < b && std::isspace(static_cast<unsigned char>(t[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(t[b - 1]))) --b;
+    return t.substr(a, b - a);
+  };
+  auto starts = [](const std::string &t, const char *lower, const char *upper) {
+    return t.rfind(lower, 0) == 0 || t.rfind(upper, 0) == 0;
+  };
   std::vector<std::string> stack;
   std::vector<int> opened_at;
-  std::string physical, logical;
-  int line_number = 0, first_line = 0;
+  const std::string in_solver = prm ? " for solver " + solver : std::string();
+  // One logical line, as scan_line sees it; returns the message for a line at fault, or "".
+  auto scan = [&](std::string line, int number) -> std::string {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::replace(line.begin(), line.end(), '\t', ' ');
+    line = trim(line);
+    if (line.empty()) return {};
+    const std::string where = "case file '" + path + "', line " + std::to_string(number) + ": ";
+    const std::string section = join(stack, "/");
+    const DeclaredSection &here = declared[section];
+    const std::string scope = section.empty() ? "at the top" : "in " + section;
+    if (starts(line, "subsection ", "SUBSECTION "))
+      {
+        const std::string name = trim(line.substr(11));
+        if (prm && std::find(here.sections.begin(), here.sections.end(), name) == here.sections.end())
+          return where + "section '" + (section.empty() ? name : section + "/" + name) + "' is not declared" + in_solver +
+                 did_you_mean(name, here.sections) + " (sections " + scope + ": " +
+                 (here.sections.empty() ? std::string("none") : join(here.sections, ", ")) + ")";
+        stack.push_back(name);
+        opened_at.push_back(number);
+      }
+    else if (starts(line, "end", "END"))
+      {
+        if (!trim(line.substr(3)).empty()) return where + "'" + line + "': nothing may follow 'end' on its line";
+        if (stack.empty()) return where + "'end' closes no subsection";
+        stack.pop_back();
+        opened_at.pop_back();
+      }
+    else if (starts(line, "set ", "SET "))
+      {
+        const std::string rest = line.substr(4);
+        const auto eq = rest.find('=');
+        if (eq == std::string::npos) return where + "'" + line + "' is not of the form 'set NAME = VALUE'";
+        if (!prm) return {};
+        const std::string name = trim(rest.substr(0, eq)), value = trim(rest.substr(eq + 1));
+        const std::string entry = section.empty() ? name : section + "/" + name;
+        if (std::find(here.entries.begin(), here.entries.end(), name) == here.entries.end())
+          return where + "entry '" + entry + "' is not declared" + in_solver + did_you_mean(name, here.entries) +
+                 " (`hyflume doc --solver " + solver + "` lists every entry; " + scope + ": " +
+                 (here.entries.empty() ? std::string("none") : join(here.entries, ", ")) + ")";
+        if (value.find('{') != std::string::npos) return {}; // deal.II checks no pattern then
+        bool matches = true;
+        for (const auto &sub : stack) prm->enter_subsection(sub);
+        try
+          {
+            prm->set(name, value);
+          }
+        catch (const dealii::ExceptionBase &)
+          {
+            matches = false;
+          }
+        for (std::size_t k = 0; k < stack.size(); ++k) prm->leave_subsection();
+        if (!matches)
+          {
+            const auto p = here.pattern.find(name);
+            return where + "entry '" + entry + "' is '" + value + "'; allowed: " +
+                   (p == here.pattern.end() ? "see `hyflume doc --solver " + solver + "`" : p->second);
+          }
+      }
+    else if (!starts(line, "include", "INCLUDE"))
+      return where + "'" + line + "' is neither 'subsection NAME', 'set NAME = VALUE' nor 'end'";
+    return {};
+  };
+  std::ifstream in(path);
+  std::string physical, joined;
+  bool continued = false;
+  int number = 0;
   while (std::getline(in, physical))
     {
-      ++line_number;
-      if (logical.empty()) first_line = line_number;
-      if (const auto hash = physical.find('#'); hash != std::string::npos) physical.erase(hash);
-      const std::string piece = internal::trim(physical);
-      if (!piece.empty() && piece.back() == '\\')
+      ++number;
+      std::string line = trim(physical);
+      if (!line.empty() && line.back() == '\\')
         {
-          logical += piece.substr(0, piece.size() - 1) + " ";
+          line.pop_back();
+          joined += line;
+          continued = true;
           continue;
         }
-      logical = internal::trim(logical + piece);
-      const std::string text = logical;
-      logical.clear();
-      if (text.empty()) continue;
-      const std::string where = "case file '" + path + "', line " + std::to_string(first_line) + ": ";
-      const std::string section = join(stack, "/");
-      const DeclaredSection &here = declared[section];
-      const auto space = text.find_first_of(" \t");
-      const std::string keyword = text.substr(0, space), rest = space == std::string::npos ? "" : internal::trim(text.substr(space));
-      if (keyword == "subsection")
-        {
-          if (std::find(here.sections.begin(), here.sections.end(), rest) == here.sections.end())
-            throw InputError(where + "section '" + (section.empty() ? rest : section + "/" + rest) +
-                             "' is not declared for solver " + solver + did_you_mean(rest, here.sections) +
-                             " (sections " + (section.empty() ? "at the top" : "in " + section) + ": " +
-                             (here.sections.empty() ? std::string("none") : join(here.sections, ", ")) + ")");
-          stack.push_back(rest);
-          opened_at.push_back(first_line);
-        }
-      else if (keyword == "end" && rest.empty())
-        {
-          if (stack.empty()) throw InputError(where + "'end' closes no subsection");
-          stack.pop_back();
-          opened_at.pop_back();
-        }
-      else if (keyword == "set")
-        {
-          const auto eq = rest.find('=');
-          if (eq == std::string::npos) throw InputError(where + "'" + text + "' is not of the form 'set NAME = VALUE'");
-          const std::string name = internal::trim(rest.substr(0, eq)), value = internal::trim(rest.substr(eq + 1));
-          const std::string entry = section.empty() ? name : section + "/" + name;
-          if (std::find(here.entries.begin(), here.entries.end(), name) == here.entries.end())
-            throw InputError(where + "entry '" + entry + "' is not declared for solver " + solver +
-                             did_you_mean(name, here.entries) + " (`hyflume doc --solver " + solver +
-                             "` lists every entry; " + (section.empty() ? "at the top" : "in " + section) + ": " +
-                             (here.entries.empty() ? std::string("none") : join(here.entries, ", ")) + ")");
-          // The value against the entry's own pattern: set in the handler, which parse_input
-          // then sets again from the file.
-          bool matches = true;
-          for (const auto &sub : stack) prm.enter_subsection(sub);
-          try
-            {
-              prm.set(name, value);
-            }
-          catch (const dealii::ExceptionBase &)
-            {
-              matches = false;
-            }
-          for (std::size_t k = 0; k < stack.size(); ++k) prm.leave_subsection();
-          if (!matches)
-            {
-              const auto p = here.pattern.find(name);
-              throw InputError(where + "entry '" + entry + "' is '" + value + "'; allowed: " +
-                               (p == here.pattern.end() ? std::string("see `hyflume doc --solver ") + solver + "`" : p->second));
-            }
-        }
-      else if (keyword != "include")
-        throw InputError(where + "'" + text + "' is neither 'subsection NAME', 'set NAME = VALUE' nor 'end'");
+      joined += line;
+      continued = false;
+      if (const std::string m = scan(joined, number); !m.empty()) return m;
+      joined.clear();
     }
+  if (continued)
+    if (const std::string m = scan(joined, number); !m.empty()) return m;
   if (!stack.empty())
-    throw InputError("case file '" + path + "': subsection '" + join(stack, "/") + "' opened on line " +
-                     std::to_string(opened_at.back()) + " has no 'end'");
+    return "case file '" + path + "': subsection '" + join(stack, "/") + "' opened on line " +
+           std::to_string(opened_at.back()) + " has no 'end'";
+  return raw;
 }
 
 } // namespace
@@ -399,7 +430,14 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
   const internal::SolverHooks *hooks = nullptr;
   try
     {
-      solver = read_solver(path);
+      try
+        {
+          solver = read_solver(path);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError(case_file_error(path, nullptr, "", "case file '" + path + "': " + dealii_message(e)));
+        }
       hooks = internal::find_solver(solver);
       if (!hooks)
         {
@@ -409,8 +447,14 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
         }
       declare_common(prm);
       hooks->declare(prm);
-      check_case_text(path, prm, solver);
-      prm.parse_input(path, "", false);
+      try
+        {
+          prm.parse_input(path, "", false);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError(case_file_error(path, &prm, solver, "case file '" + path + "': " + dealii_message(e)));
+        }
     }
   catch (const InputError &)
     {
@@ -467,29 +511,6 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
       }
   }
 
-  try
-    {
-      read_settings_and_config(d, path, solver, *hooks);
-    }
-  catch (const InputError &e)
-    {
-      // A refused value that a --set gave: say so (the message names the case file).
-      std::string msg = e.what();
-      for (const Override &o : overrides)
-        if (msg.find("entry '" + o.path + "'") != std::string::npos)
-          {
-            msg += " (the value comes from --set '" + o.path + "=" + o.value + "')";
-            break;
-          }
-      throw InputError(msg);
-    }
-  return cf;
-}
-
-void CaseFile::read_settings_and_config(Impl &d, const std::string &path, const std::string &solver,
-                                        const internal::SolverHooks &hooks)
-{
-  ParameterHandler &prm = d.prm;
   RunSettings &s = d.settings;
   s.solver = solver;
   prm.enter_subsection("Case");
@@ -516,12 +537,13 @@ void CaseFile::read_settings_and_config(Impl &d, const std::string &path, const 
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 
-  d.config = hooks.read(prm, path, s);
-  d.derived = hooks.derived(d.config);
+  d.config = hooks->read(prm, path, s);
+  d.derived = hooks->derived(d.config);
 
   std::ostringstream js;
   prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
   d.tree = nlohmann::ordered_json::parse(js.str());
+  return cf;
 }
 
 nlohmann::json CaseFile::parameters_json() const

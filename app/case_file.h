@@ -18,10 +18,6 @@
 
 namespace hyflume::app {
 
-namespace internal {
-struct SolverHooks;
-}
-
 /// Bad input: the run is refused (exit code 2). The message names the file, the entry and what
 /// is allowed.
 class InputError : public std::runtime_error
@@ -87,9 +83,6 @@ private:
   CaseFile();
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  /// The second half of load(): the common settings and the solver's configuration, checked.
-  static void read_settings_and_config(Impl &d, const std::string &path, const std::string &solver,
-                                       const internal::SolverHooks &hooks);
 };
 
 } // namespace hyflume::app

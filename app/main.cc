@@ -40,14 +40,15 @@ std::string cases_directory()
 std::string resolve_case(const std::string &arg)
 {
   if (fs::exists(arg)) return arg;
-  const fs::path bundled = fs::path(cases_directory()) / (arg + ".prm");
+  const std::string name = fs::path(arg).extension() == ".prm" ? fs::path(arg).stem().string() : arg;
+  const fs::path bundled = fs::path(cases_directory()) / (name + ".prm");
   if (fs::exists(bundled)) return bundled.string();
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto &e : fs::directory_iterator(cases_directory(), ec))
     if (e.path().extension() == ".prm") names.push_back(e.path().stem().string());
-  throw InputError("case file '" + arg + "' does not exist, and no bundled case is named '" + fs::path(arg).stem().string() +
-                   "'" + did_you_mean(fs::path(arg).stem().string(), names) + " (`hyflume list` lists the bundled cases)");
+  throw InputError("case file '" + arg + "' does not exist, and no bundled case is named '" + name + "'" +
+                   did_you_mean(name, names) + " (`hyflume list` lists the bundled cases)");
 }
 
 std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
@@ -194,7 +195,19 @@ int main(int argc, char **argv)
     }
   catch (const InputError &e)
     {
-      std::cerr << "hyflume: error: " << e.what() << std::endl;
+      // A refused value that a --set gave (in the case file's checks or the runner's): say so.
+      std::string msg = e.what();
+      for (const auto &text : sets)
+        if (const auto eq = text.find('='); eq != std::string::npos)
+          {
+            const Override o = parse_override(text);
+            if (msg.find("entry '" + o.path + "'") != std::string::npos && msg.find("--set '" + o.path) == std::string::npos)
+              {
+                msg += " (the value comes from --set '" + o.path + "=" + o.value + "')";
+                break;
+              }
+          }
+      std::cerr << "hyflume: error: " << msg << std::endl;
       return 2;
     }
   catch (const std::exception &e)

@@ -66,6 +66,7 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
 void remove_earlier_run_outputs(const std::string &dir)
 {
   std::error_code ec;
+  if (!fs::exists(fs::path(dir) / "run.json", ec)) return;
   for (const auto &f : fs::directory_iterator(fs::path(dir) / "snapshots", ec))
     {
       const std::string name = f.path().filename().string();
@@ -73,12 +74,6 @@ void remove_earlier_run_outputs(const std::string &dir)
         fs::remove(f.path(), ec);
     }
   for (const char *file : {"particles.xdmf", "fields.xdmf", "steps.csv"}) fs::remove(fs::path(dir) / file, ec);
-}
-
-void SnapshotWriter::start_series()
-{
-  entries_.clear();
-  remove_earlier_run_outputs(dir_);
 }
 
 std::vector<KeptSnapshot> keep_snapshots_until(const std::string &dir, const std::string &prefix, double t,

@@ -17,11 +17,13 @@ struct ParticleSnapshot
   std::vector<std::uint32_t> id;
 };
 
-/// Removes what an earlier run of either solver left in the output folder `dir` and a new run
-/// does not rewrite: the snapshot files (snapshots/particles_*.h5, snapshots/fnpt_*.h5), their
-/// indices (particles.xdmf, fields.xdmf) and the FNPT steps.csv. They would otherwise mix with the
-/// new run's (a resumed run would take them over, ParaView and the scripts would show them).
-/// probes.csv, run.json are rewritten and log.txt is appended to; other files stay.
+/// Removes what an earlier run of either solver left in the output folder `dir` (one that holds a
+/// run.json: a hyflume run's folder; any other folder is left as it is) and a new run does not
+/// rewrite: the snapshot files (snapshots/particles_*.h5, snapshots/fnpt_*.h5), their indices
+/// (particles.xdmf, fields.xdmf) and the FNPT steps.csv. They would otherwise mix with the new
+/// run's (a resumed run would take them over, ParaView and the scripts would show them).
+/// probes.csv and run.json are rewritten and log.txt is appended to; other files stay. Call it
+/// before the new run writes anything.
 void remove_earlier_run_outputs(const std::string &dir);
 
 /// A snapshot file of a series that a resumed run takes over.
@@ -43,8 +45,6 @@ class SnapshotWriter
 public:
   explicit SnapshotWriter(const std::string &directory);
   void write(const ParticleSnapshot &s);
-  /// Starts a new series: removes what an earlier run left in the folder (remove_earlier_run_outputs).
-  void start_series();
   /// Continues the series of a run resumed at time t: takes over its snapshots up to t and
   /// deletes those after (written by the stopped run after its checkpoint).
   void continue_series(double t);

@@ -92,6 +92,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   // A resumed run's counters go on from the checkpoint's; its rates are those of this session.
   const sph::RunStatistics at_start = sim->statistics();
 
+  if (!opt.resume) remove_earlier_run_outputs(dir); // before this run writes anything
   RunOutput out(dir);
   SnapshotWriter snapshots(dir);
   const auto &ps = sim->particles();
@@ -140,9 +141,6 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   else
     {
-      // A new run in a folder that held one (without a checkpoint: that is refused above): its
-      // snapshots go (probes.csv and run.json are rewritten), so that none is taken for this run's.
-      snapshots.start_series();
       out.open_probes(sim->probe_names());
       out.write_probes(0.0, sim->probe_values());
       if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));

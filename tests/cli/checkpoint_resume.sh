@@ -58,6 +58,22 @@ run --out "$work/noint" --set "Time/End time=0.3" --resume > "$work/noint3.log" 
 grep -q "at t = 0.2" "$work/noint3.log" || fail "the second resume did not go on from 0.2 s: $(grep resumed "$work/noint3.log")"
 cmp "$work/ref/probes.csv" "$work/noint/probes.csv" || fail "two resumes, the first without an interval: probes.csv differs"
 
+# A new SPH run in the folder of an FNPT run (it holds run.json): the FNPT snapshots, their index
+# and steps.csv go; in a folder that is not a run's (no run.json), nothing goes.
+mkdir -p "$work/was_fnpt/snapshots" "$work/not_a_run/snapshots"
+for d in was_fnpt not_a_run; do
+  for f in snapshots/fnpt_000000.h5 fields.xdmf steps.csv; do echo old > "$work/$d/$f"; done
+done
+echo '{}' > "$work/was_fnpt/run.json"
+for d in was_fnpt not_a_run; do
+  "$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/$d" --set "Time/End time=0.05" > "$work/$d.log" 2>&1 \
+    || fail "SPH run into $d exited $?"
+done
+for f in snapshots/fnpt_000000.h5 fields.xdmf steps.csv; do
+  [ ! -e "$work/was_fnpt/$f" ] || fail "a new run kept the earlier FNPT run's $f"
+  [ -e "$work/not_a_run/$f" ] || fail "a new run removed $f from a folder that was no run's"
+done
+
 # A drop thrown over the rim of an open tank with a pool in it: taken out before the first
 # checkpoint (gaps in the particle ids), with dummy and with ghost walls; resumed, the same probes.csv.
 for walls in dummy ghost; do

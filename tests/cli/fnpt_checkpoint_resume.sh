@@ -143,6 +143,7 @@ mv "$work/steps.moved" "$work/abm4/steps.csv"
 # indices go, so that neither ParaView nor the scripts show them as this run's.
 mkdir -p "$work/reused/snapshots"
 for f in snapshots/particles_000000.h5 snapshots/fnpt_000009.h5 particles.xdmf; do echo old > "$work/reused/$f"; done
+echo '{}' > "$work/reused/run.json" # a run's folder
 "$hyflume" run "$flume" --out "$work/reused" "${coarse[@]}" --set "Time/End time=1" --set "Time/Snapshot interval=0.5" \
   > "$work/reused.log" 2>&1 || fail "run in a reused folder exited $?"
 [ ! -e "$work/reused/particles.xdmf" ] && [ ! -e "$work/reused/snapshots/particles_000000.h5" ] \
