@@ -303,7 +303,9 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
     if (starts(line, "subsection ", "SUBSECTION "))
       {
         const std::string name = trim(line.substr(11));
-        if (prm && std::find(here.sections.begin(), here.sections.end(), name) == here.sections.end())
+        // deal.II enters any declared node of that name, an entry's too.
+        if (prm && std::find(here.sections.begin(), here.sections.end(), name) == here.sections.end() &&
+            std::find(here.entries.begin(), here.entries.end(), name) == here.entries.end())
           return where + "section '" + (section.empty() ? name : section + "/" + name) + "' is not declared" + in_solver +
                  did_you_mean(name, here.sections) + " (sections " + scope + ": " +
                  (here.sections.empty() ? std::string("none") : join(here.sections, ", ")) + ")";
@@ -348,17 +350,26 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
                    (p == here.pattern.end() ? "see `hyflume doc --solver " + solver + "`" : p->second);
           }
       }
-    else if (!starts(line, "include", "INCLUDE"))
+    else if (starts(line, "include ", "INCLUDE "))
+      return raw; // an included file: deal.II's own message, which names it
+    else
       return where + "'" + line + "' is neither 'subsection NAME', 'set NAME = VALUE' nor 'end'";
     return {};
   };
+  // deal.II reads .json and .xml files as such: its message stands.
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension != ".prm") return raw;
+  // deal.II numbers a continued line by its first physical line (but one continued to the end of
+  // the file by the last).
   std::ifstream in(path);
   std::string physical, joined;
   bool continued = false;
-  int number = 0;
+  int number = 0, first = 0;
   while (std::getline(in, physical))
     {
       ++number;
+      if (!continued) first = number;
       std::string line = trim(physical);
       if (!line.empty() && line.back() == '\\')
         {
@@ -369,7 +380,7 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
         }
       joined += line;
       continued = false;
-      if (const std::string m = scan(joined, number); !m.empty()) return m;
+      if (const std::string m = scan(joined, first); !m.empty()) return m;
       joined.clear();
     }
   if (continued)

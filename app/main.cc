@@ -40,6 +40,8 @@ std::string cases_directory()
 std::string resolve_case(const std::string &arg)
 {
   if (fs::exists(arg)) return arg;
+  if (!fs::path(arg).parent_path().empty()) // a path, not a name: no bundled case stands in for it
+    throw InputError("case file '" + arg + "' does not exist or is not a file");
   const std::string name = fs::path(arg).extension() == ".prm" ? fs::path(arg).stem().string() : arg;
   const fs::path bundled = fs::path(cases_directory()) / (name + ".prm");
   if (fs::exists(bundled)) return bundled.string();
@@ -196,17 +198,21 @@ int main(int argc, char **argv)
   catch (const InputError &e)
     {
       // A refused value that a --set gave (in the case file's checks or the runner's): say so.
+      // Not for a message about a line of the file (read before the --set entries are applied).
       std::string msg = e.what();
+      const bool about_a_line = msg.rfind("case file '", 0) == 0 && msg.find("', line ") != std::string::npos;
       for (const auto &text : sets)
-        if (const auto eq = text.find('='); eq != std::string::npos)
-          {
-            const Override o = parse_override(text);
-            if (msg.find("entry '" + o.path + "'") != std::string::npos && msg.find("--set '" + o.path) == std::string::npos)
-              {
-                msg += " (the value comes from --set '" + o.path + "=" + o.value + "')";
-                break;
-              }
-          }
+        {
+          const auto eq = text.find('=');
+          if (about_a_line || eq == std::string::npos || eq == 0) break;
+          std::string path = text.substr(0, eq);
+          while (!path.empty() && path.back() == ' ') path.pop_back();
+          if (msg.find("entry '" + path + "'") != std::string::npos && msg.find("--set '" + path) == std::string::npos)
+            {
+              msg += " (the value comes from --set '" + text + "')";
+              break;
+            }
+        }
       std::cerr << "hyflume: error: " << msg << std::endl;
       return 2;
     }

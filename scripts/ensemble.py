@@ -13,15 +13,20 @@ usage: /usr/bin/python3 scripts/ensemble.py CASE [--runs 8] [--out DIR] [--set E
 CASE is a case file or the name of a bundled case. Run k (k = 0 .. runs-1) sets SPH/Sound speed
 to c0 (1 + k 1e-9) if the case gives c0, else SPH/Sound speed factor to its value times
 (1 + k 1e-9); k = 0 is the case itself. The runs go one after the other into DIR/run_K (default
-DIR: runs/ensemble-<case name>); a finished run (its run.json says ok) is reused when the script
-is run again. For every probe column (or those of --columns) it reports, per run and over the
-ensemble (median, smallest, largest): the largest value, the smallest value and the mean over
-[--from, --to] (default: the whole run). It writes DIR/ensemble.json, DIR/ensemble.csv (one row
-per run and column) and DIR/ensemble.png (the columns of every run over time, at most six
-columns). Exit code 0 when every run ran through, 3 if some stopped on a numerical failure
-(their status is in the JSON; the others are summarised), 2 for bad arguments.
+DIR: runs/ensemble-<case name>); a run finished before (its run.json says ok) is reused when the
+script is called again with the same case file (the same contents), the same --set entries and
+the same draw (DIR/run_K/ensemble_stamp.json records them), and run afresh otherwise. For every
+probe column (or those of --columns) it reports, per run and over the ensemble (median,
+smallest, largest, and over how many runs: a dry gauge reads nan), the largest value, the
+smallest value and the mean, all over [--from, --to] (default: the whole run). The columns and
+the window are checked on the first run, before the others. It writes DIR/ensemble.json,
+DIR/ensemble.csv (one row per run and column) and DIR/ensemble.png (the columns of every run over
+time, at most six columns). Exit code 0 when every run ran through; 3 if some did not (a
+numerical failure, an interrupt: their status is in the JSON, the others are summarised) or none
+did; 2 for bad arguments or a case hyflume refuses.
 """
 import argparse
+import hashlib
 import json
 import os
 import subprocess
@@ -37,9 +42,9 @@ ROOT = os.path.dirname(HERE)
 GLOBAL_COLUMNS = {"mass", "kinetic_energy", "potential_energy", "internal_energy", "damping_loss", "max_speed"}
 
 
-def fail(message):
+def fail(message, code=2):
     print(f"ensemble.py: error: {message}", file=sys.stderr)
-    sys.exit(2)
+    sys.exit(code)
 
 
 def resolved(hyflume, case, sets):
@@ -64,12 +69,16 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="ENTRY=VALUE")
     ap.add_argument("--threads", type=int, default=0, help="threads per run (default: all cores)")
     ap.add_argument("--columns", default="", help="probe columns to summarise, comma-separated (default: all probes)")
-    ap.add_argument("--from", dest="t0", type=float, default=None, help="start of the window of the means [s]")
-    ap.add_argument("--to", dest="t1", type=float, default=None, help="end of the window of the means [s]")
+    ap.add_argument("--from", dest="t0", type=float, default=None, help="start of the window of every figure [s]")
+    ap.add_argument("--to", dest="t1", type=float, default=None, help="end of the window of every figure [s]")
     ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     a = ap.parse_args()
     if a.runs < 1:
         fail("--runs must be at least 1")
+    if a.threads < 0:
+        fail("--threads must be positive (0: all cores)")
+    if a.t0 is not None and a.t1 is not None and not a.t1 > a.t0:
+        fail(f"--to ({a.t1}) must be after --from ({a.t0})")
     if not os.access(a.hyflume, os.X_OK):
         fail(f"no hyflume program at '{a.hyflume}' (build it, or give --hyflume)")
     for s in a.set:
@@ -87,18 +96,45 @@ def main():
     out = a.out or os.path.join("runs", "ensemble-" + values.get("Case/Name", "case"))
     os.makedirs(out, exist_ok=True)
 
-    runs = []
+    case_file = os.path.abspath(a.case) if os.path.exists(a.case) else a.case
+    digest = hashlib.sha256(open(a.case, "rb").read()).hexdigest() if os.path.exists(a.case) else a.case
+    names = [c.strip() for c in a.columns.split(",") if c.strip()]
+
+    def check_columns(d):
+        """The columns and the window against the first run's probes.csv (before the other runs)."""
+        probe_columns = [c for c in d if c != "t" and c not in GLOBAL_COLUMNS and not c.endswith("_wet")]
+        missing = [c for c in names if c not in d]
+        if missing:
+            fail(f"probes.csv has no column {', '.join(missing)} (it has {', '.join(c for c in d if c != 't')})")
+        if not names and not probe_columns:
+            fail("the case has no probes (Probes/Pressure, Gauges, ...): nothing to summarise; give --columns, "
+                 "e.g. kinetic_energy")
+        t = d["t"]
+        inside = np.ones_like(t, dtype=bool)
+        if a.t0 is not None:
+            inside &= t >= a.t0
+        if a.t1 is not None:
+            inside &= t <= a.t1
+        if not inside.any():
+            fail(f"no probe rows between {a.t0} and {a.t1} s (the runs end at {t[-1]:.6g} s)")
+        return names or probe_columns
+
+    runs, data = [], {}
     for k in range(a.runs):
         run_dir = os.path.join(out, f"run_{k}")
         value = f"{base * (1 + k * 1e-9):.15g}"
+        stamp = {"case": case_file, "case_sha256": digest, "sets": a.set, "entry": entry, "value": value}
+        stamp_path = os.path.join(run_dir, "ensemble_stamp.json")
         info = None
-        if os.path.exists(os.path.join(run_dir, "run.json")):
+        try:
+            with open(stamp_path) as f:
+                same_draw = json.load(f) == stamp
             with open(os.path.join(run_dir, "run.json")) as f:
                 info = json.load(f)
-            params = info.get("parameters", {}).get("SPH", {})
-            key = entry.split("/", 1)[1]
-            if info.get("status") != "ok" or abs(float(params.get(key, "nan")) - float(value)) > 1e-15 * abs(float(value)):
+            if not same_draw or info.get("status") != "ok":
                 info = None
+        except (OSError, ValueError):
+            info = None
         if info is None:
             cmd = [a.hyflume, "run", a.case, "--out", run_dir, "--set", f"{entry}={value}"]
             cmd += sum([["--set", s] for s in a.set], [])
@@ -106,25 +142,30 @@ def main():
                 cmd += ["--threads", str(a.threads)]
             if os.path.exists(os.path.join(run_dir, "checkpoint.h5")):
                 os.remove(os.path.join(run_dir, "checkpoint.h5"))  # a new run of this draw
+            if os.path.exists(stamp_path):
+                os.remove(stamp_path)
             print(f"run {k + 1} of {a.runs}: {entry} = {value}", flush=True)
-            code = subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode
-            if code == 2:
-                fail(f"hyflume refused the case (exit 2): see {os.path.join(run_dir, 'log.txt')}")
-            with open(os.path.join(run_dir, "run.json")) as f:
-                info = json.load(f)
+            r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            if r.returncode == 2:
+                fail(f"hyflume refused the case (exit 2): {r.stderr.strip()}")
+            try:
+                with open(os.path.join(run_dir, "run.json")) as f:
+                    info = json.load(f)
+            except (OSError, ValueError):
+                info = {"status": f"no run.json (hyflume exited {r.returncode})", "message": r.stderr.strip()[-300:]}
+            os.makedirs(run_dir, exist_ok=True)
+            with open(stamp_path, "w") as f:
+                json.dump(stamp, f)
         runs.append({"k": k, "dir": run_dir, entry: float(value), "status": info.get("status"),
                      "message": info.get("message", "")})
+        if info.get("status") == "ok":
+            data[k] = read_csv(os.path.join(run_dir, "probes.csv"))
+            if len(data) == 1:
+                names = check_columns(data[k])
 
     ok = [r for r in runs if r["status"] == "ok"]
     if not ok:
-        fail("no run of the ensemble ran through: " + "; ".join(r["message"] for r in runs))
-    data = {r["k"]: read_csv(os.path.join(r["dir"], "probes.csv")) for r in ok}
-    first = data[ok[0]["k"]]
-    names = [c.strip() for c in a.columns.split(",") if c.strip()] or [
-        c for c in first if c != "t" and c not in GLOBAL_COLUMNS and not c.endswith("_wet")]
-    missing = [c for c in names if c not in first]
-    if missing:
-        fail(f"probes.csv has no column {', '.join(missing)} (it has {', '.join(c for c in first if c != 't')})")
+        fail("no run of the ensemble ran through: " + "; ".join(f"{r['status']}: {r['message']}" for r in runs), 3)
 
     summary = {"case": a.case, "perturbed_entry": entry, "base_value": base, "sets": a.set,
                "window": [a.t0, a.t1], "runs": runs, "columns": {}}
@@ -151,11 +192,10 @@ def main():
         for key in ("max", "min", "mean"):
             x = np.array([p[key] for p in per_run])
             if x.size:
-                stats[key] = {"median": float(np.median(x)), "smallest": float(x.min()), "largest": float(x.max())}
+                stats[key] = {"median": float(np.median(x)), "smallest": float(x.min()), "largest": float(x.max()),
+                              "runs": int(x.size)}
         summary["columns"][name] = {"runs": per_run, "ensemble": stats}
 
-    if not any(summary["columns"][n]["ensemble"] for n in names):
-        fail(f"no probe rows between {a.t0} and {a.t1} s (the runs end at {max(data[r['k']]['t'][-1] for r in ok):.6g} s)")
     with open(os.path.join(out, "ensemble.json"), "w") as f:
         json.dump(summary, f, indent=1)
     with open(os.path.join(out, "ensemble.csv"), "w") as f:
@@ -165,13 +205,14 @@ def main():
 
     window = f"{a.t0 if a.t0 is not None else 'start'} to {a.t1 if a.t1 is not None else 'end'} s"
     print(f"{len(ok)} of {len(runs)} runs ran through ({entry} = {base:.10g} x (1 + k 1e-9)); window {window}")
-    print(f"{'column':>16} {'largest: median':>16} {'[smallest, largest]':>28} {'mean: median':>14} {'[smallest, largest]':>28}")
+    print(f"{'column':>16} {'largest: median':>16} {'[smallest, largest]':>28} {'mean: median':>14} {'[smallest, largest]':>28}  runs")
     for name in names:
         e = summary["columns"][name]["ensemble"]
         if not e:
+            print(f"{name:>16} {'no value in the window (nan: dry) in any run':>60}")
             continue
         print(f"{name:>16} {e['max']['median']:16.6g} [{e['max']['smallest']:12.6g}, {e['max']['largest']:12.6g}] "
-              f"{e['mean']['median']:14.6g} [{e['mean']['smallest']:12.6g}, {e['mean']['largest']:12.6g}]")
+              f"{e['mean']['median']:14.6g} [{e['mean']['smallest']:12.6g}, {e['mean']['largest']:12.6g}]  {e['max']['runs']}")
 
     import matplotlib
     matplotlib.use("Agg")
