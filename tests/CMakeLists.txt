@@ -107,6 +107,11 @@ add_test(NAME cli.run_outputs
 add_test(NAME cli.checkpoint_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_resume.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
 set_tests_properties(cli.checkpoint_resume PROPERTIES LABELS "cli")
+# The pictures: render_snapshots.py and plot_probes.py on a short SPH and a short FNPT run.
+add_test(NAME cli.pictures_of_both_solvers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/pictures.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/../scripts
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
+set_tests_properties(cli.pictures_of_both_solvers PROPERTIES LABELS "cli")
 # scripts/ensemble.py: runs whose sound speed differs by parts in 1e9, and the spread of the probes.
 add_test(NAME cli.ensemble_script
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/../scripts
