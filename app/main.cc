@@ -1,9 +1,10 @@
 // hyflume: the command-line program.
-//   hyflume run CASE.prm [--set "Section/entry=value"]... [--out DIR] [--threads N]
+//   hyflume run CASE.prm [--set "Section/entry=value"]... [--out DIR] [--threads N] [--resume]
 //   hyflume check CASE.prm [--set ...]
-//   hyflume list
+//   hyflume list | doc [--solver sph|fnpt] | reference FIELD [...]
 // Exit codes: 0 done, 2 bad input (refused before any computation), 3 numerical failure or
-// (FNPT) wave breaking detected.
+// (FNPT) wave breaking detected, 130 / 143 stopped by SIGINT / SIGTERM (outputs closed, a
+// checkpoint written if the case asks for them).
 #include "app/case_file.h"
 #include "app/run_output.h"
 #include "app/sph_runner.h"
