@@ -41,7 +41,9 @@ void refuse(const std::string &file, const std::string &entry, const std::string
 
 std::string trim(const std::string &s)
 {
-  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  // Any whitespace, as deal.II's Utilities::trim (a CRLF file's '\r' too).
+  const char *space = " \t\r\n\v\f";
+  const auto a = s.find_first_not_of(space), b = s.find_last_not_of(space);
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
 }
 
@@ -233,25 +235,35 @@ struct DeclaredSection
   std::map<std::string, std::string> pattern;
 };
 
-void collect_sections(const nlohmann::ordered_json &node, const std::string &prefix,
-                      std::map<std::string, DeclaredSection> &out)
+/// The declarations of a handler's JSON tree, by section (from collect_entries' paths).
+std::map<std::string, DeclaredSection> declared_sections(const nlohmann::ordered_json &tree)
 {
-  DeclaredSection &here = out[prefix];
-  for (auto it = node.begin(); it != node.end(); ++it)
+  std::vector<std::pair<std::string, nlohmann::ordered_json>> entries;
+  collect_entries(tree, "", entries);
+  std::map<std::string, DeclaredSection> out;
+  auto split = [](const std::string &path) {
+    const auto cut = path.rfind('/');
+    return cut == std::string::npos ? std::pair<std::string, std::string>{"", path}
+                                    : std::pair<std::string, std::string>{path.substr(0, cut), path.substr(cut + 1)};
+  };
+  for (const auto &[path, e] : entries)
     {
-      if (!it->is_object()) continue;
-      if (it->contains("value") && (*it)["value"].is_string())
+      const auto [section, name] = split(path);
+      DeclaredSection &d = out[section];
+      d.entries.push_back(name);
+      if (e.contains("pattern_description") && e["pattern_description"].is_string())
+        d.pattern[name] = e["pattern_description"].get<std::string>();
+      // The section and its parents in their parents' lists, in the order they are declared.
+      for (std::string s = section; !s.empty();)
         {
-          here.entries.push_back(it.key());
-          if (it->contains("pattern_description") && (*it)["pattern_description"].is_string())
-            here.pattern[it.key()] = (*it)["pattern_description"].get<std::string>();
-        }
-      else
-        {
-          here.sections.push_back(it.key());
-          collect_sections(*it, prefix.empty() ? it.key() : prefix + "/" + it.key(), out); // std::map: `here` stays valid
+          const auto [parent, child] = split(s);
+          auto &list = out[parent].sections;
+          if (std::find(list.begin(), list.end(), child) != list.end()) break;
+          list.push_back(child);
+          s = parent;
         }
     }
+  return out;
 }
 
 /// The message for a case file that deal.II's ParameterHandler refused (`raw`: deal.II's own
@@ -271,19 +283,14 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
     {
       std::ostringstream js;
       prm->print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-      collect_sections(nlohmann::ordered_json::parse(js.str()), "", declared);
+      declared = declared_sections(nlohmann::ordered_json::parse(js.str()));
     }
   auto join = [](const std::vector<std::string> &v, const std::string &sep) {
     std::string out;
     for (const auto &x : v) out += (out.empty() ? "" : sep) + x;
     return out;
   };
-  auto trim = [](const std::string &t) {
-    std::size_t a = 0, b = t.size();
-    while (a < b && std::isspace(static_cast<unsigned char>(t[a]))) ++a;
-    while (b > a && std::isspace(static_cast<unsigned char>(t[b - 1]))) --b;
-    return t.substr(a, b - a);
-  };
+  using internal::trim;
   auto starts = [](const std::string &t, const char *lower, const char *upper) {
     return t.rfind(lower, 0) == 0 || t.rfind(upper, 0) == 0;
   };
@@ -398,11 +405,7 @@ Override parse_override(const std::string &text)
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set '" + text + "': expected \"Section/entry=value\"");
-  auto trim = [](std::string s) {
-    const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-  };
-  return {trim(text.substr(0, eq)), trim(text.substr(eq + 1))};
+  return {internal::trim(text.substr(0, eq)), internal::trim(text.substr(eq + 1))};
 }
 
 struct CaseFile::Impl
