@@ -163,7 +163,12 @@ FlumeMesh::FlumeMesh(const FnptConfig &c)
   column_depth_.resize(columns.size());
   for (std::size_t k = 0; k < columns.size(); ++k) column_depth_[k] = c.depth_at(columns[k]);
 
-  mapping_ = std::make_unique<MappingQCache<2>>(fe_.degree);
+  // Degree 2 at least: deal.II 9.4's FEValues, when it runs on one thread, takes a MappingQCache
+  // of degree 1 for the triangulation's own Q1 mapping and reuses the Jacobians of the previous
+  // cell on cells that are translations of it in the reference mesh (deal.II pull request 14822,
+  // fixed in 9.5; ctest FnptAssembly.TheMappingOfAQ1MeshIsExactOnOneThread). A Q2 mapping carries
+  // the bilinear geometry of Q1 exactly and never takes that shortcut.
+  mapping_ = std::make_unique<MappingQCache<2>>(std::max(2u, fe_.degree));
   move(std::vector<double>(columns.size(), 0.0));
 }
 
@@ -182,7 +187,17 @@ void FlumeMesh::move(const std::vector<double> &eta)
       // x displacement of the column: 0 unless a moving paddle has shifted it (set_paddle).
       displacement_[disp_x_dof_[d]] = surface_->x()[col] - reference_x_[col];
     }
-  mapping_->initialize(q1_, dof_disp_, displacement_, true);
+  mapping_current_ = false;
+}
+
+const Mapping<2> &FlumeMesh::mapping() const
+{
+  if (!mapping_current_)
+    {
+      mapping_->initialize(q1_, dof_disp_, displacement_, true);
+      mapping_current_ = true;
+    }
+  return *mapping_;
 }
 
 void FlumeMesh::set_paddle(double X, double mapping_length)

@@ -73,8 +73,10 @@ public:
   const dealii::DoFHandler<2> &dof_handler() const { return dof_; }
   const dealii::FESystem<2> &displacement_fe() const { return fe_disp_; }
   const dealii::DoFHandler<2> &displacement_dof_handler() const { return dof_disp_; }
-  /// The mapping of the current geometry (after the last move()).
-  const dealii::Mapping<2> &mapping() const { return *mapping_; }
+  /// The mapping of the current geometry (after the last move()), brought up to date when asked
+  /// for: the solver computes its cells from the nodal positions (laplace_solver.cc), so only
+  /// the field output needs it.
+  const dealii::Mapping<2> &mapping() const;
   const dealii::Vector<double> &displacement() const { return displacement_; }
 
   unsigned int degree() const { return fe_.degree; }
@@ -141,6 +143,7 @@ private:
   dealii::DoFHandler<2> dof_, dof_disp_;
   dealii::MappingQ1<2> q1_;
   std::unique_ptr<dealii::MappingQCache<2>> mapping_;
+  mutable bool mapping_current_ = false; // mapping_ is that of displacement_
   dealii::Vector<double> displacement_;
 
   std::vector<double> layer_z_;  // reference z_ref of the layer interfaces, bottom to top (nz + 1)

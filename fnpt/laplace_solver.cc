@@ -2,14 +2,12 @@
 
 #include "fnpt/parallel.h"
 
-#include <deal.II/base/graph_coloring.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/base/work_stream.h>
+#include <deal.II/base/parallel.h>
 #include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/full_matrix.h>
@@ -40,51 +38,173 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-using CellIterator = DoFHandler<2>::active_cell_iterator;
+/// The value array of a SparseMatrix. deal.II stores the entries in the order of their global
+/// index in the sparsity pattern (SparsityPattern::operator()(i, j), Accessor::global_index());
+/// entry 0 is the diagonal of row 0, which a square pattern stores first.
+const double *value_array(const SparseMatrix<double> &m) { return &m(0, 0); }
+double *value_array(SparseMatrix<double> &m) { return const_cast<double *>(value_array(std::as_const(m))); }
 
-/// Per-thread FEValues for the stiffness assembly (WorkStream scratch data).
-struct StiffnessScratch
+/// The stiffness matrix K_ij = int grad N_i . grad N_j of one cell of the sigma mesh, from the
+/// positions of its nodes.
+///
+/// A cell's geometry is the FE_Q(p) interpolation of its nodes' positions
+/// (x_col, -h + sigma (eta + h)) (flume_mesh.h): the same geometry as the mesh's mapping (a
+/// MappingQCache of the FE_Q(p) displacement) and FlumeMesh::evaluate. With the reference
+/// gradients of the shape functions tabulated once at the Gauss points,
+///     J(q) = sum_k X_k (x) grad^N_k(q),     B_k(q) = sqrt(w_q det J(q)) J(q)^-T grad^N_k(q),
+///     K_ij = sum_q B_i(q) . B_j(q),
+/// which is what FEValues on the mapped cell computes, sum_q w_q det J G_i . G_j with
+/// G = J^-T grad^N (ctest FnptAssembly.*), without its per-cell set-up (the mapping's Jacobians
+/// through the generic transform, the cell-similarity check). Splitting the weight as
+/// sqrt(w det J) on both factors makes K symmetric to the last bit however the products are
+/// rounded, and lets the compiler vectorise the rows of K (docs/performance.md, stop 26).
+class CellStiffness
 {
-  StiffnessScratch(const Mapping<2> &mapping, const FiniteElement<2> &fe, const Quadrature<2> &quadrature)
-    : fev(mapping, fe, quadrature, update_gradients | update_JxW_values)
-  {}
-  StiffnessScratch(const StiffnessScratch &o)
-    : fev(o.fev.get_mapping(), o.fev.get_fe(), o.fev.get_quadrature(), o.fev.get_update_flags())
-  {}
-  FEValues<2> fev;
-};
-
-/// One cell's stiffness matrix and dofs (WorkStream copy data); bad_x: centre of a cell whose
-/// Jacobian is not positive (the mesh folded), NaN if none.
-struct StiffnessCopy
-{
-  FullMatrix<double> local;
-  std::vector<types::global_dof_index> dofs;
-  double bad_x = std::numeric_limits<double>::quiet_NaN();
-};
-
-/// K_ij = int grad N_i . grad N_j over one cell of the current (mapped) geometry.
-void cell_stiffness(const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy)
-{
-  FEValues<2> &fev = scratch.fev;
-  fev.reinit(cell);
-  const unsigned int dpc = fev.get_fe().n_dofs_per_cell(), nq = fev.n_quadrature_points;
-  copy.local.reinit(dpc, dpc);
-  copy.dofs.resize(dpc);
-  copy.bad_x = std::numeric_limits<double>::quiet_NaN();
-  for (unsigned int q = 0; q < nq; ++q)
-    {
-      const double jxw = fev.JxW(q);
-      if (!(jxw > 0)) copy.bad_x = cell->center()[0];
-      for (unsigned int i = 0; i < dpc; ++i)
+public:
+  CellStiffness(const FiniteElement<2> &fe, unsigned int n_q_1d)
+    : dpc_(fe.n_dofs_per_cell())
+  {
+    const QGauss<2> quadrature(n_q_1d);
+    nq_ = quadrature.size();
+    w_ = quadrature.get_weights();
+    grad_xi_.resize(nq_ * dpc_);
+    grad_eta_.resize(nq_ * dpc_);
+    for (unsigned int q = 0; q < nq_; ++q)
+      for (unsigned int k = 0; k < dpc_; ++k)
         {
-          const Tensor<1, 2> gi = fev.shape_grad(i, q) * jxw;
-          for (unsigned int j = 0; j <= i; ++j) copy.local(i, j) += gi * fev.shape_grad(j, q);
+          const Tensor<1, 2> g = fe.shape_grad(k, quadrature.point(q));
+          grad_xi_[q * dpc_ + k] = g[0];
+          grad_eta_[q * dpc_ + k] = g[1];
         }
-    }
-  for (unsigned int i = 0; i < dpc; ++i)
-    for (unsigned int j = i + 1; j < dpc; ++j) copy.local(i, j) = copy.local(j, i);
-  cell->get_dof_indices(copy.dofs);
+  }
+  unsigned int dofs_per_cell() const { return dpc_; }
+  /// Size of the `scratch` that compute() needs.
+  std::size_t scratch_size() const { return 2 * dpc_ + 2 * std::size_t(nq_) * dpc_; }
+
+  /// K (dpc x dpc, row major) of the cell-table entry `index`; false where det J is not positive
+  /// (or NaN) at a quadrature point: the cell is folded.
+  bool compute(const FlumeMesh &mesh, unsigned int index, double *K, double *scratch) const
+  {
+    switch (dpc_) // Q1 to Q4: the row length known to the compiler
+      {
+        case 4: return compute<4>(mesh, index, K, scratch);
+        case 9: return compute<9>(mesh, index, K, scratch);
+        case 16: return compute<16>(mesh, index, K, scratch);
+        case 25: return compute<25>(mesh, index, K, scratch);
+        default: throw std::logic_error("CellStiffness: element degree 1 to 4 only");
+      }
+  }
+
+private:
+  unsigned int dpc_, nq_ = 0;
+  std::vector<double> w_, grad_xi_, grad_eta_; // [q], [q * dpc + k]
+
+  template <unsigned int dpc>
+  bool compute(const FlumeMesh &mesh, unsigned int index, double *K, double *scratch) const
+  {
+    const auto &dofs = mesh.cell_dofs(index);
+    const auto &z = mesh.dof_z();
+    double *X = scratch, *Z = scratch + dpc, *Bx = scratch + 2 * dpc, *Bz = Bx + nq_ * dpc;
+    for (unsigned int k = 0; k < dpc; ++k)
+      {
+        X[k] = mesh.dof_x(dofs[k]);
+        Z[k] = z[dofs[k]];
+      }
+    bool positive = true;
+    for (unsigned int q = 0; q < nq_; ++q)
+      {
+        const double *gx = &grad_xi_[q * dpc], *ge = &grad_eta_[q * dpc];
+        double j00 = 0, j01 = 0, j10 = 0, j11 = 0; // J[a][b] = d x_a / d xi_b
+        for (unsigned int k = 0; k < dpc; ++k)
+          {
+            j00 += X[k] * gx[k];
+            j01 += X[k] * ge[k];
+            j10 += Z[k] * gx[k];
+            j11 += Z[k] * ge[k];
+          }
+        const double det = j00 * j11 - j01 * j10;
+        positive = positive && det > 0;
+        const double r = std::sqrt(w_[q] * det) / det; // J^-T = [[j11, -j10], [-j01, j00]] / det
+        double *bx = Bx + q * dpc, *bz = Bz + q * dpc;
+        for (unsigned int k = 0; k < dpc; ++k)
+          {
+            bx[k] = (j11 * gx[k] - j10 * ge[k]) * r;
+            bz[k] = (j00 * ge[k] - j01 * gx[k]) * r;
+          }
+      }
+    // Row by row, the row summed in registers over the quadrature points.
+    for (unsigned int i = 0; i < dpc; ++i)
+      {
+        double row[dpc] = {};
+        for (unsigned int q = 0; q < nq_; ++q)
+          {
+            const double *__restrict bx = Bx + q * dpc, *__restrict bz = Bz + q * dpc;
+            const double bxi = bx[i], bzi = bz[i];
+            for (unsigned int j = 0; j < dpc; ++j) row[j] += bxi * bx[j] + bzi * bz[j];
+          }
+        std::copy(row, row + dpc, K + i * dpc);
+      }
+    return positive;
+  }
+};
+
+/// The Neumann load f_i += int N_i g(z) ds over the side face x = x_col of a cell in the first
+/// (wavemaker, reference xi = 0) or last (far wall, xi = 1) column, from the positions of its
+/// nodes as CellStiffness: the face is the curve X(zeta) = sum_k X_k N_k(xi, zeta), ds = |X'| dzeta,
+/// with Gauss points in zeta (what FEFaceValues on the mapped face computes).
+class SideFaceLoad
+{
+public:
+  SideFaceLoad(const FiniteElement<2> &fe, unsigned int n_q)
+    : dpc_(fe.n_dofs_per_cell())
+  {
+    const QGauss<1> quadrature(n_q);
+    w_ = quadrature.get_weights();
+    for (unsigned int side = 0; side < 2; ++side)
+      {
+        value_[side].resize(n_q * dpc_);
+        grad_[side].resize(n_q * dpc_);
+        for (unsigned int q = 0; q < n_q; ++q)
+          for (unsigned int k = 0; k < dpc_; ++k)
+            {
+              const Point<2> unit(side, quadrature.point(q)[0]);
+              value_[side][q * dpc_ + k] = fe.shape_value(k, unit);
+              grad_[side][q * dpc_ + k] = fe.shape_grad(k, unit)[1];
+            }
+      }
+  }
+  /// side 0: the face xi = 0 (x = 0, the wavemaker), 1: xi = 1 (x = L, the far wall).
+  void add(const FlumeMesh &mesh, unsigned int index, unsigned int side, const std::function<double(double)> &g,
+           Vector<double> &f) const
+  {
+    const auto &dofs = mesh.cell_dofs(index);
+    const auto &z = mesh.dof_z();
+    for (unsigned int q = 0; q < w_.size(); ++q)
+      {
+        const double *N = &value_[side][q * dpc_], *dN = &grad_[side][q * dpc_];
+        double zq = 0, dx = 0, dz = 0;
+        for (unsigned int k = 0; k < dpc_; ++k)
+          {
+            zq += z[dofs[k]] * N[k];
+            dx += mesh.dof_x(dofs[k]) * dN[k];
+            dz += z[dofs[k]] * dN[k];
+          }
+        const double gq = g(zq) * std::sqrt(dx * dx + dz * dz) * w_[q];
+        for (unsigned int k = 0; k < dpc_; ++k) f[dofs[k]] += N[k] * gq;
+      }
+  }
+
+private:
+  unsigned int dpc_;
+  std::vector<double> w_, value_[2], grad_[2]; // [q], [side][q * dpc + k]
+};
+
+/// Centre x of a cell (for the message on a folded cell).
+double cell_centre_x(const FlumeMesh &mesh, unsigned int index)
+{
+  double s = 0;
+  for (auto d : mesh.cell_dofs(index)) s += mesh.dof_x(d);
+  return s / mesh.cell_dofs(index).size();
 }
 } // namespace
 
@@ -327,17 +447,18 @@ struct LaplaceSolver::Distributed
   }
 
   /// A and Ac on this rank's cells (one thread: the ranks are the parallelism).
-  void assemble(StiffnessScratch &scratch)
+  void assemble(const CellStiffness &kernel)
   {
     A = 0;
-    StiffnessCopy copy;
+    const unsigned int dpc = kernel.dofs_per_cell();
+    FullMatrix<double> local(dpc, dpc);
+    std::vector<double> scratch(kernel.scratch_size());
     double bad_x = std::numeric_limits<double>::quiet_NaN();
-    for (const auto &cell : mesh.dof_handler().active_cell_iterators())
+    for (unsigned int index = 0; index < mesh.cells_x() * mesh.cells_z(); ++index)
       {
-        if (!cell->is_locally_owned()) continue;
-        cell_stiffness(cell, scratch, copy);
-        if (!std::isnan(copy.bad_x)) bad_x = copy.bad_x;
-        A.add(copy.dofs, copy.local);
+        if (!mesh.owns_cell(index)) continue;
+        if (!kernel.compute(mesh, index, &local(0, 0), scratch.data())) bad_x = cell_centre_x(mesh, index);
+        A.add(mesh.cell_dofs(index), local);
       }
     A.compress(VectorOperation::add);
     // Ac: a copy of A (same pattern) with the Dirichlet rows and columns replaced by the identity
@@ -438,48 +559,89 @@ struct LaplaceSolver::Distributed
 // CHOLMOD backend: Ac is symmetric positive definite (identity on the Dirichlet rows and
 // columns) with a sparsity pattern fixed for the whole run, so the fill-reducing ordering and the
 // symbolic factorisation are done once (cholmod_analyze) and every refactorisation is numeric only
-// (cholmod_factorize), supernodal Cholesky (Chen, Davis, Hager & Rajamanickam 2008). The lower
-// triangle is stored in compressed columns: column r of it is row r of the CSR matrix, columns >= r.
+// (cholmod_factorize; Chen, Davis, Hager & Rajamanickam 2008). CHOLMOD_AUTO picks the simplicial
+// LDL^T for the narrow 2D flumes (few flops per entry of L); forcing the supernodal LL^T, whose
+// dense blocks are tiny here, was 13 times slower at 14.7k dofs (docs/performance.md, stop 26).
+// CHOLMOD is handed the matrix already permuted, P Ac P^T with the ordering P of a first
+// analysis, and analyses that with the natural ordering, in the triangle its factorisation reads
+// (the upper one for a simplicial factor, the lower one for a supernodal one): then
+// cholmod_factorize uses the matrix as given, where with its own ordering it would permute and
+// transpose it at every factorisation (cholmod_factorize.c; 6 % of an FNPT step). The solves
+// permute b and x themselves.
 
 struct LaplaceSolver::Cholmod
 {
   cholmod_common common;
-  cholmod_sparse *A = nullptr;
+  cholmod_sparse *A = nullptr; // a triangle of P Ac P^T, compressed columns
   cholmod_factor *L = nullptr;
   cholmod_dense *B = nullptr, *X = nullptr, *Y = nullptr, *E = nullptr;
-  std::vector<std::size_t> slot; // CSC position of each kept CSR entry, in CSR iteration order
+  std::vector<std::size_t> source; // for each CSC position of A, the global index of its entry of Ac
+  std::vector<int> perm;           // row i of P Ac P^T is row perm[i] of Ac
   std::size_t n = 0;
+
+  /// The lower (or upper) triangle of the pattern, its rows and columns permuted by pinv
+  /// (identity if empty), in compressed columns with sorted rows; fills `source`.
+  cholmod_sparse *triangle(const SparsityPattern &pattern, const std::vector<int> &pinv, bool upper)
+  {
+    const auto to = [&](std::size_t i) { return pinv.empty() ? i : static_cast<std::size_t>(pinv[i]); };
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> cols(n); // (row, global index in Ac)
+    std::size_t kept = 0;
+    for (std::size_t r = 0; r < n; ++r)
+      for (auto it = pattern.begin(r); it != pattern.end(r); ++it)
+        if (it->column() >= r)
+          {
+            // Each pair {r, c} once (the upper half of the symmetric CSR rows), at its position
+            // in the chosen triangle of the permuted matrix.
+            const std::size_t i = to(r), j = to(it->column());
+            if (upper) cols[std::max(i, j)].push_back({std::min(i, j), it->global_index()});
+            else cols[std::min(i, j)].push_back({std::max(i, j), it->global_index()});
+            ++kept;
+          }
+    cholmod_sparse *M = cholmod_allocate_sparse(n, n, kept, /*sorted*/ 1, /*packed*/ 1, upper ? 1 : -1,
+                                                CHOLMOD_REAL, &common);
+    if (!M) throw std::runtime_error("CHOLMOD: cannot allocate the matrix");
+    auto *Mp = static_cast<int *>(M->p);
+    auto *Mi = static_cast<int *>(M->i);
+    source.resize(kept);
+    std::size_t pos = 0;
+    for (std::size_t c = 0; c < n; ++c)
+      {
+        Mp[c] = static_cast<int>(pos);
+        std::sort(cols[c].begin(), cols[c].end());
+        for (const auto &[row, global] : cols[c])
+          {
+            Mi[pos] = static_cast<int>(row);
+            source[pos++] = global;
+          }
+      }
+    Mp[n] = static_cast<int>(pos);
+    return M;
+  }
 
   explicit Cholmod(const SparsityPattern &pattern)
   {
     cholmod_start(&common);
     n = pattern.n_rows();
-    // Columns of the lower triangle, rows sorted.
-    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> cols(n); // (row, CSR order index)
-    std::size_t k = 0, kept = 0;
-    for (std::size_t r = 0; r < n; ++r)
-      for (auto it = pattern.begin(r); it != pattern.end(r); ++it)
-        if (it->column() >= r) cols[r].push_back({it->column(), k++}), ++kept;
-    A = cholmod_allocate_sparse(n, n, kept, /*sorted*/ 1, /*packed*/ 1, /*stype lower*/ -1, CHOLMOD_REAL, &common);
-    if (!A) throw std::runtime_error("CHOLMOD: cannot allocate the matrix");
-    auto *Ap = static_cast<int *>(A->p);
-    auto *Ai = static_cast<int *>(A->i);
-    slot.resize(kept);
-    std::size_t pos = 0;
-    for (std::size_t c = 0; c < n; ++c)
-      {
-        Ap[c] = static_cast<int>(pos);
-        std::sort(cols[c].begin(), cols[c].end());
-        for (const auto &[row, order] : cols[c])
-          {
-            Ai[pos] = static_cast<int>(row);
-            slot[order] = pos++;
-          }
-      }
-    Ap[n] = static_cast<int>(pos);
     common.supernodal = CHOLMOD_AUTO;
+    // The fill-reducing ordering (CHOLMOD's default choice, postordered) from the pattern.
+    cholmod_sparse *A0 = triangle(pattern, {}, false);
+    cholmod_factor *L0 = cholmod_analyze(A0, &common);
+    cholmod_free_sparse(&A0, &common);
+    if (!L0 || common.status < CHOLMOD_OK) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+    const auto *P = static_cast<const int *>(L0->Perm);
+    perm.assign(P, P + n);
+    const bool supernodal = L0->is_super;
+    cholmod_free_factor(&L0, &common);
+    std::vector<int> pinv(n);
+    for (std::size_t i = 0; i < n; ++i) pinv[perm[i]] = static_cast<int>(i);
+    // The permuted matrix, analysed as it stands (already postordered).
+    A = triangle(pattern, pinv, !supernodal);
+    common.nmethods = 1;
+    common.method[0].ordering = CHOLMOD_NATURAL;
+    common.postorder = 0;
     L = cholmod_analyze(A, &common);
-    if (!L || common.status < CHOLMOD_OK) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+    if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL || bool(L->is_super) != supernodal)
+      throw std::runtime_error("CHOLMOD: symbolic analysis of the permuted matrix failed");
     B = cholmod_zeros(n, 1, CHOLMOD_REAL, &common);
   }
   ~Cholmod()
@@ -495,10 +657,8 @@ struct LaplaceSolver::Cholmod
   void factorize(const SparseMatrix<double> &Ac)
   {
     auto *Ax = static_cast<double *>(A->x);
-    std::size_t k = 0;
-    for (std::size_t r = 0; r < n; ++r)
-      for (auto it = Ac.begin(r); it != Ac.end(r); ++it)
-        if (it->column() >= r) Ax[slot[k++]] = it->value();
+    const double *values = value_array(Ac);
+    for (std::size_t pos = 0; pos < source.size(); ++pos) Ax[pos] = values[source[pos]];
     cholmod_factorize(A, L, &common);
     if (common.status != CHOLMOD_OK)
       throw std::runtime_error(common.status == CHOLMOD_NOT_POSDEF
@@ -507,12 +667,13 @@ struct LaplaceSolver::Cholmod
   }
   void solve(Vector<double> &x)
   {
+    // (P Ac P^T) (P x) = P b.
     auto *b = static_cast<double *>(B->x);
-    for (std::size_t i = 0; i < n; ++i) b[i] = x[i];
+    for (std::size_t i = 0; i < n; ++i) b[i] = x[perm[i]];
     if (!cholmod_solve2(CHOLMOD_A, L, B, nullptr, &X, nullptr, &Y, &E, &common))
       throw std::runtime_error("CHOLMOD: solve failed");
     const auto *xs = static_cast<const double *>(X->x);
-    for (std::size_t i = 0; i < n; ++i) x[i] = xs[i];
+    for (std::size_t i = 0; i < n; ++i) x[perm[i]] = xs[i];
   }
 };
 
@@ -535,6 +696,75 @@ void LaplaceSolver::direct_solve(Vector<double> &x) const
   else umfpack_.solve(x);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The stiffness assembly. Replicated mesh: the cells in four colours by the parities of their
+// column and layer (cells of one colour share no dof, for Q_p of any degree), each colour on all
+// threads (deal.II parallel::apply_to_subranges), and every cell's entries added straight into
+// A's value array at slots found once, so no two threads add to the same entry and no
+// column is searched. Distributed mesh: the kernel only (Distributed::assemble).
+
+struct LaplaceSolver::Assembly
+{
+  CellStiffness kernel;
+  SideFaceLoad side_load;
+  std::vector<std::vector<unsigned int>> colours; // cell-table indices
+  std::vector<unsigned int> slots;               // [(cell dpc + i) dpc + j]: A's value index of (dof_i, dof_j)
+  std::vector<std::size_t> unmasked;             // A's value indices off the Dirichlet rows and columns
+
+  Assembly(CellStiffness k, SideFaceLoad l) : kernel(std::move(k)), side_load(std::move(l)) {}
+
+  Assembly(const FlumeMesh &mesh, const SparsityPattern &pattern, CellStiffness k, SideFaceLoad l)
+    : kernel(std::move(k)), side_load(std::move(l))
+  {
+    const unsigned int dpc = kernel.dofs_per_cell(), nx = mesh.cells_x(), nz = mesh.cells_z();
+    colours.resize(4);
+    slots.resize(std::size_t(nx) * nz * dpc * dpc);
+    for (unsigned int j = 0; j < nz; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        {
+          const unsigned int index = mesh.cell_index(i, j);
+          colours[2 * (j % 2) + i % 2].push_back(index);
+          const auto &dofs = mesh.cell_dofs(index);
+          for (unsigned int a = 0; a < dpc; ++a)
+            for (unsigned int b = 0; b < dpc; ++b)
+              slots[(std::size_t(index) * dpc + a) * dpc + b] = static_cast<unsigned int>(pattern(dofs[a], dofs[b]));
+        }
+    std::vector<bool> surface(pattern.n_rows(), false);
+    for (auto d : mesh.surface_dofs()) surface[d] = true;
+    for (types::global_dof_index r = 0; r < pattern.n_rows(); ++r)
+      for (auto it = pattern.begin(r); it != pattern.end(r); ++it)
+        if (!surface[r] && !surface[it->column()]) unmasked.push_back(it->global_index());
+  }
+
+  /// A += every cell's stiffness matrix (A: the value array of the matrix on `pattern`); throws
+  /// on a folded cell.
+  void assemble(const FlumeMesh &mesh, double *A) const
+  {
+    const unsigned int dpc = kernel.dofs_per_cell();
+    std::atomic<bool> folded{false};
+    std::atomic<double> folded_x{0.0};
+    for (const auto &colour : colours)
+      parallel::apply_to_subranges(
+        0u, static_cast<unsigned int>(colour.size()),
+        [&](unsigned int begin, unsigned int end) {
+          std::vector<double> K(dpc * dpc), scratch(kernel.scratch_size());
+          for (unsigned int c = begin; c < end; ++c)
+            {
+              const unsigned int index = colour[c];
+              if (!kernel.compute(mesh, index, K.data(), scratch.data()))
+                {
+                  folded_x = cell_centre_x(mesh, index);
+                  folded = true;
+                }
+              const unsigned int *slot = &slots[std::size_t(index) * dpc * dpc];
+              for (unsigned int e = 0; e < dpc * dpc; ++e) A[slot[e]] += K[e];
+            }
+        },
+        64);
+    if (folded) throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(folded_x.load()) + " m");
+  }
+};
+
 LaplaceSolver::~LaplaceSolver() = default;
 
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
@@ -546,6 +776,7 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
       if (solver != LinearSolverType::mumps && solver != LinearSolverType::amg)
         throw std::invalid_argument("a distributed mesh needs FNPT/Mesh/Linear solver = mumps or amg");
       distributed_ = std::make_unique<Distributed>(mesh, solver, refactorization_interval_);
+      assembly_ = std::make_unique<Assembly>(CellStiffness(mesh.fe(), n_q_), SideFaceLoad(mesh.fe(), n_q_));
       return;
     }
   DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
@@ -553,8 +784,6 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
   sparsity_.copy_from(dsp);
   A_.reinit(sparsity_);
   Ac_.reinit(sparsity_);
-  is_surface_.assign(mesh.dof_handler().n_dofs(), false);
-  for (auto d : mesh.surface_dofs()) is_surface_[d] = true;
   if (solver == LinearSolverType::mumps || solver == LinearSolverType::amg)
     {
       ensure_parallel_environment();
@@ -564,24 +793,17 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
     throw std::invalid_argument("CHOLMOD and UMFPACK are serial: with mpirun choose FNPT/Mesh/Linear solver = mumps or amg");
   else if (solver == LinearSolverType::cholmod)
     cholmod_ = std::make_unique<Cholmod>(sparsity_);
-  colours_ = GraphColoring::make_graph_coloring(
-    mesh.dof_handler().begin_active(), CellIterator(mesh.dof_handler().end()),
-    std::function<std::vector<types::global_dof_index>(const CellIterator &)>([](const CellIterator &cell) {
-      std::vector<types::global_dof_index> dofs(cell->get_fe().n_dofs_per_cell());
-      cell->get_dof_indices(dofs);
-      return dofs;
-    }));
+  assembly_ = std::make_unique<Assembly>(mesh, sparsity_, CellStiffness(mesh.fe(), n_q_), SideFaceLoad(mesh.fe(), n_q_));
+  // Ac's Dirichlet rows and columns: the identity, set once (the assembly copies the rest).
+  for (auto d : mesh.surface_dofs()) Ac_.set(d, d, 1.0);
 }
 
 void LaplaceSolver::assemble_and_factorize()
 {
   auto t0 = std::chrono::steady_clock::now();
-  const auto &fe = mesh_.fe();
-  const QGauss<2> quadrature(n_q_);
   if (distributed_)
     {
-      StiffnessScratch scratch(mesh_.mapping(), fe, quadrature);
-      distributed_->assemble(scratch);
+      distributed_->assemble(assembly_->kernel);
       timings_.assembly += seconds_since(t0);
       if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
       else
@@ -592,31 +814,11 @@ void LaplaceSolver::assemble_and_factorize()
       return;
     }
   A_ = 0;
-  // Stiffness matrix K_ij = int grad N_i . grad N_j on the current (mapped) geometry, cell by cell
-  // on all threads (deal.II WorkStream; the colours share no dof, so the additions to A run in
-  // parallel too). The cell cost is small (~2 us), hence the large chunks.
-  auto worker = [](const CellIterator &cell, StiffnessScratch &scratch, StiffnessCopy &copy) {
-    cell_stiffness(cell, scratch, copy);
-  };
-  std::atomic<bool> folded{false};
-  std::atomic<double> folded_x{0.0};
-  auto copier = [&](const StiffnessCopy &copy) {
-    if (!std::isnan(copy.bad_x))
-      {
-        folded_x = copy.bad_x;
-        folded = true;
-      }
-    A_.add(copy.dofs, copy.local);
-  };
-  WorkStream::run(colours_, worker, copier, StiffnessScratch(mesh_.mapping(), fe, quadrature), StiffnessCopy(),
-                  2 * MultithreadInfo::n_threads(), 64);
-  if (folded)
-    throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(folded_x.load()) + " m");
-  // Ac: identity rows and columns on the Dirichlet (surface) dofs.
-  Ac_.copy_from(A_);
-  for (types::global_dof_index r = 0; r < Ac_.m(); ++r)
-    for (auto it = Ac_.begin(r); it != Ac_.end(r); ++it)
-      if (is_surface_[r] || is_surface_[it->column()]) it->value() = (it->column() == r) ? 1.0 : 0.0;
+  assembly_->assemble(mesh_, value_array(A_));
+  // Ac: A outside the Dirichlet (surface) rows and columns, which hold the identity.
+  const double *a = value_array(A_);
+  double *ac = value_array(Ac_);
+  for (const auto k : assembly_->unmasked) ac[k] = a[k];
   timings_.assembly += seconds_since(t0);
 
   if (!factorized_ || ++assemblies_since_factorization_ >= refactorization_interval_) factorize();
@@ -652,29 +854,15 @@ void LaplaceSolver::neumann_load(const std::function<double(double)> &wavemaker,
   auto t0 = std::chrono::steady_clock::now();
   f.reinit(n_dofs());
   if (!wavemaker && !far_wall) return;
-  const auto &fe = mesh_.fe();
-  const QGauss<1> quadrature(n_q_);
-  FEFaceValues<2> fv(mesh_.mapping(), fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
-  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
-  for (const auto &cell : mesh_.dof_handler().active_cell_iterators())
+  // The wavemaker is the face xi = 0 of the first column's cells, the far wall the face xi = 1
+  // of the last column's (boundary ids 0 and 1 of the colorized mesh, flume_mesh.h).
+  const unsigned int last = mesh_.cells_x() - 1;
+  for (unsigned int j = 0; j < mesh_.cells_z(); ++j)
     {
-      if (!cell->is_locally_owned() || !cell->at_boundary()) continue;
-      for (const unsigned int face : cell->face_indices())
-        {
-          if (!cell->face(face)->at_boundary()) continue;
-          const auto id = cell->face(face)->boundary_id();
-          const std::function<double(double)> *g = nullptr;
-          if (id == boundary::wavemaker && wavemaker) g = &wavemaker;
-          if (id == boundary::far_wall && far_wall) g = &far_wall;
-          if (!g) continue;
-          fv.reinit(cell, face);
-          cell->get_dof_indices(dofs);
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            {
-              const double gq = (*g)(fv.quadrature_point(q)[1]) * fv.JxW(q);
-              for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i) f[dofs[i]] += fv.shape_value(i, q) * gq;
-            }
-        }
+      if (wavemaker && mesh_.owns_cell(mesh_.cell_index(0, j)))
+        assembly_->side_load.add(mesh_, mesh_.cell_index(0, j), 0, wavemaker, f);
+      if (far_wall && mesh_.owns_cell(mesh_.cell_index(last, j)))
+        assembly_->side_load.add(mesh_, mesh_.cell_index(last, j), 1, far_wall, f);
     }
   if (distributed_) distributed_->finish_load(f);
   timings_.assembly += seconds_since(t0);

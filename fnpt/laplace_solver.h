@@ -88,10 +88,10 @@ private:
   unsigned int n_q_;
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> A_, Ac_;
-  std::vector<bool> is_surface_;
-  // Cells in colours that share no dof (deal.II GraphColoring), so that one colour's local
-  // matrices can be added to A in parallel (WorkStream with coloured iterators).
-  std::vector<std::vector<dealii::DoFHandler<2>::active_cell_iterator>> colours_;
+  // The stiffness kernel and, on a replicated mesh, the coloured cells and A's value slots of
+  // their entries (laplace_solver.cc).
+  struct Assembly;
+  std::unique_ptr<Assembly> assembly_;
   // The factorisation is a cache of Ac: solve() may refresh it when CG stalls.
   mutable dealii::SparseDirectUMFPACK umfpack_;
   unsigned int refactorization_interval_ = 1;

@@ -105,12 +105,13 @@ split_run mpi mpirun -np 2 -- "$flume" 4.5 "${coarse[@]}" --set "Time/End time=8
 [ "$(ls -d /tmp/hyflume-* 2> /dev/null | wc -l)" = "$before" ] || fail "mpi: a rank left its scratch folder"
 
 # SIGTERM at some step: exit 143 and a checkpoint there; resumed, the run that was not stopped.
-long=("${coarse[@]}" --set "Time/End time=50" --set "Time/Snapshot interval=0" --set "Time/Checkpoint interval=1000")
+# (The run is long enough, about 3 s of wall time, that the signal comes well before its end.)
+long=("${coarse[@]}" --set "Time/End time=80" --set "Time/Snapshot interval=0" --set "Time/Checkpoint interval=1000")
 "$hyflume" run "$flume" --out "$work/long-one" "${long[@]}" > "$work/long-one.log" 2>&1 || fail "long run exited $?"
 "$hyflume" run "$flume" --out "$work/long" "${long[@]}" > "$work/long-1.log" 2>&1 &
 pid=$!
 for _ in $(seq 100); do [ -s "$work/long/steps.csv" ] && break; sleep 0.05; done
-sleep 0.5
+sleep 0.3
 kill -TERM $pid; wait $pid; rc=$?
 [ $rc -eq 143 ] || fail "SIGTERM: exit $rc, expected 143"
 [ -f "$work/long/checkpoint.h5" ] || fail "SIGTERM: no checkpoint at the stop"

@@ -8,7 +8,8 @@ add_executable(fnpt_tests
   test_sampler.cc
   test_wavemaker.cc
   test_relaxation.cc
-  test_checkpoint.cc)
+  test_checkpoint.cc
+  test_laplace_assembly.cc)
 target_link_libraries(fnpt_tests PRIVATE hyflume_fnpt GTest::gtest_main)
 gtest_discover_tests(fnpt_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "fnpt")
 
