@@ -6,9 +6,11 @@
 //     z = -h(x) + sigma (eta(x, t) + h(x)),   sigma = (z_ref + h0)/h0 in [0, 1]
 // (the sigma transformation of Cai et al. 1998, Turnbull et al. 2003, OceanWave3D). x does not
 // move (semi-Eulerian form), except near a moving piston (set_paddle), where whole columns shift
-// in x with the paddle and the 1D surface mesh is rebuilt on them. The map is carried by an
-// FE_Q(p) displacement field handed to MappingQCache (design notes §2.2: 5x faster FEValues than
-// MappingQEulerian and the same geometry); det J = (eta_h + h_h)/h0 column by column.
+// in x with the paddle and the 1D surface mesh is rebuilt on them. A cell's geometry is the FE_Q(p)
+// interpolation of its nodes' positions, which the Laplace solver and evaluate() compute with
+// directly (cell_node_positions); for deal.II's FEValues (the field output) the same map is an
+// FE_Q(p) displacement field handed to a MappingQCache of degree max(2, p) (mapping());
+// det J = (eta_h + h_h)/h0 column by column.
 //
 // Because z is linear in z_ref inside each cell, the map inverts in closed form: the
 // SigmaLocator finds the cell and unit point of any (x, z) in O(1) (design notes §2.5).
@@ -75,7 +77,8 @@ public:
   const dealii::DoFHandler<2> &displacement_dof_handler() const { return dof_disp_; }
   /// The mapping of the current geometry (after the last move()), brought up to date when asked
   /// for: the solver computes its cells from the nodal positions (laplace_solver.cc), so only
-  /// the field output needs it.
+  /// the field output needs it. Not thread-safe (it may update the cache), and collective on a
+  /// distributed mesh (the update reads ghost values): call it on every rank.
   const dealii::Mapping<2> &mapping() const;
   const dealii::Vector<double> &displacement() const { return displacement_; }
 
@@ -103,7 +106,9 @@ public:
   ///     x_j(t) = x_j,ref + X (1 - x_j,ref / L_m)_+
   /// so the wavemaker face sits at x = X and the columns beyond L_m stay put. Rebuilds the
   /// surface operators (Mx, Cx on the new x_j) and the column depths h(x_j); the next move()
-  /// carries the x displacement into the mapping. Piston only (vertical columns).
+  /// carries the x displacement into the mapping. Piston only (vertical columns). The columns'
+  /// x (dof_x, cell_node_positions) change at once, their z at the next move(): call move()
+  /// after set_paddle() before anything reads the geometry.
   void set_paddle(double X, double mapping_length);
   double paddle_position() const { return paddle_x_; }
   /// Reference (rest) x of the surface nodes.
@@ -111,6 +116,17 @@ public:
   /// Current physical z of each scalar dof (set by move()).
   const std::vector<double> &dof_z() const { return dof_z_; }
   double dof_x(dealii::types::global_dof_index dof) const { return surface_->x()[dof_column_[dof]]; }
+  /// The positions (x, z) of the nodes of the cell-table entry `index` (cell_dofs order), in the
+  /// current geometry.
+  void cell_node_positions(unsigned int index, double *x, double *z) const
+  {
+    const auto &dofs = cell_dofs_[index];
+    for (std::size_t k = 0; k < dofs.size(); ++k)
+      {
+        x[k] = dof_x(dofs[k]);
+        z[k] = dof_z_[dofs[k]];
+      }
+  }
 
   /// Smallest det J over the mesh for surface elevation eta (analytic for the sigma map:
   /// (eta_h + h_h)(x)/h0, sampled at 2p + 1 points per column of cells, times the x compression

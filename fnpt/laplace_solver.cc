@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <numeric>
 #include <cmath>
 #include <chrono>
 #include <limits>
@@ -42,7 +43,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 /// index in the sparsity pattern (SparsityPattern::operator()(i, j), Accessor::global_index());
 /// entry 0 is the diagonal of row 0, which a square pattern stores first.
 const double *value_array(const SparseMatrix<double> &m) { return &m(0, 0); }
-double *value_array(SparseMatrix<double> &m) { return const_cast<double *>(value_array(std::as_const(m))); }
+double *value_array(SparseMatrix<double> &m) { return &m(0, 0); }
+
+/// The error of a cell whose det J is not positive (or NaN) somewhere: the mesh folded.
+[[noreturn]] void throw_folded_cell(double x)
+{
+  throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(x) + " m");
+}
 
 /// The stiffness matrix K_ij = int grad N_i . grad N_j of one cell of the sigma mesh, from the
 /// positions of its nodes.
@@ -64,6 +71,8 @@ public:
   CellStiffness(const FiniteElement<2> &fe, unsigned int n_q_1d)
     : dpc_(fe.n_dofs_per_cell())
   {
+    if (dpc_ != 4 && dpc_ != 9 && dpc_ != 16 && dpc_ != 25)
+      throw std::invalid_argument("CellStiffness: element degree 1 to 4 only");
     const QGauss<2> quadrature(n_q_1d);
     nq_ = quadrature.size();
     w_ = quadrature.get_weights();
@@ -91,7 +100,7 @@ public:
         case 9: return compute<9>(mesh, index, K, scratch);
         case 16: return compute<16>(mesh, index, K, scratch);
         case 25: return compute<25>(mesh, index, K, scratch);
-        default: throw std::logic_error("CellStiffness: element degree 1 to 4 only");
+        default: throw std::logic_error("CellStiffness: element degree 1 to 4 only"); // checked above
       }
   }
 
@@ -102,14 +111,8 @@ private:
   template <unsigned int dpc>
   bool compute(const FlumeMesh &mesh, unsigned int index, double *K, double *scratch) const
   {
-    const auto &dofs = mesh.cell_dofs(index);
-    const auto &z = mesh.dof_z();
     double *X = scratch, *Z = scratch + dpc, *Bx = scratch + 2 * dpc, *Bz = Bx + nq_ * dpc;
-    for (unsigned int k = 0; k < dpc; ++k)
-      {
-        X[k] = mesh.dof_x(dofs[k]);
-        Z[k] = z[dofs[k]];
-      }
+    mesh.cell_node_positions(index, X, Z);
     bool positive = true;
     for (unsigned int q = 0; q < nq_; ++q)
       {
@@ -178,16 +181,17 @@ public:
            Vector<double> &f) const
   {
     const auto &dofs = mesh.cell_dofs(index);
-    const auto &z = mesh.dof_z();
+    double X[25], Z[25]; // Q4 at most (CellStiffness)
+    mesh.cell_node_positions(index, X, Z);
     for (unsigned int q = 0; q < w_.size(); ++q)
       {
         const double *N = &value_[side][q * dpc_], *dN = &grad_[side][q * dpc_];
         double zq = 0, dx = 0, dz = 0;
         for (unsigned int k = 0; k < dpc_; ++k)
           {
-            zq += z[dofs[k]] * N[k];
-            dx += mesh.dof_x(dofs[k]) * dN[k];
-            dz += z[dofs[k]] * dN[k];
+            zq += Z[k] * N[k];
+            dx += X[k] * dN[k];
+            dz += Z[k] * dN[k];
           }
         const double gq = g(zq) * std::sqrt(dx * dx + dz * dz) * w_[q];
         for (unsigned int k = 0; k < dpc_; ++k) f[dofs[k]] += N[k] * gq;
@@ -202,9 +206,10 @@ private:
 /// Centre x of a cell (for the message on a folded cell).
 double cell_centre_x(const FlumeMesh &mesh, unsigned int index)
 {
-  double s = 0;
-  for (auto d : mesh.cell_dofs(index)) s += mesh.dof_x(d);
-  return s / mesh.cell_dofs(index).size();
+  double X[25], Z[25];
+  mesh.cell_node_positions(index, X, Z);
+  const std::size_t n = mesh.cell_dofs(index).size();
+  return std::accumulate(X, X + n, 0.0) / n;
 }
 } // namespace
 
@@ -469,7 +474,7 @@ struct LaplaceSolver::Distributed
                 "MatZeroRowsColumns");
     // Every rank learns of a folded cell anywhere, so that all stop together.
     const double worst = Utilities::MPI::max(std::isnan(bad_x) ? -1e300 : bad_x, comm);
-    if (worst > -1e300) throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(worst) + " m");
+    if (worst > -1e300) throw_folded_cell(worst);
   }
 
   /// p <- the owned entries of v.
@@ -560,8 +565,10 @@ struct LaplaceSolver::Distributed
 // columns) with a sparsity pattern fixed for the whole run, so the fill-reducing ordering and the
 // symbolic factorisation are done once (cholmod_analyze) and every refactorisation is numeric only
 // (cholmod_factorize; Chen, Davis, Hager & Rajamanickam 2008). CHOLMOD_AUTO picks the simplicial
-// LDL^T for the narrow 2D flumes (few flops per entry of L); forcing the supernodal LL^T, whose
-// dense blocks are tiny here, was 13 times slower at 14.7k dofs (docs/performance.md, stop 26).
+// LDL^T for the flumes of a few layers (few flops per entry of L; Q2 up to 16 layers) and the
+// supernodal LL^T for deep ones (Q2 with 32 layers and more; ctest FnptAssembly.*). Forcing the
+// supernodal factor on the 4-layer flume, whose dense blocks are tiny, was 13 times slower at
+// 14.7k dofs (docs/performance.md, stop 26).
 // CHOLMOD is handed the matrix already permuted, P Ac P^T with the ordering P of a first
 // analysis, and analyses that with the natural ordering, in the triangle its factorisation reads
 // (the upper one for a simplicial factor, the lower one for a supernodal one): then
@@ -639,8 +646,9 @@ struct LaplaceSolver::Cholmod
     common.nmethods = 1;
     common.method[0].ordering = CHOLMOD_NATURAL;
     common.postorder = 0;
+    common.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL; // the first analysis's choice
     L = cholmod_analyze(A, &common);
-    if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL || bool(L->is_super) != supernodal)
+    if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL)
       throw std::runtime_error("CHOLMOD: symbolic analysis of the permuted matrix failed");
     B = cholmod_zeros(n, 1, CHOLMOD_REAL, &common);
   }
@@ -727,7 +735,12 @@ struct LaplaceSolver::Assembly
           const auto &dofs = mesh.cell_dofs(index);
           for (unsigned int a = 0; a < dpc; ++a)
             for (unsigned int b = 0; b < dpc; ++b)
-              slots[(std::size_t(index) * dpc + a) * dpc + b] = static_cast<unsigned int>(pattern(dofs[a], dofs[b]));
+              {
+                const auto slot = pattern(dofs[a], dofs[b]);
+                if (slot == SparsityPattern::invalid_entry || slot > std::numeric_limits<unsigned int>::max())
+                  throw std::logic_error("LaplaceSolver: a cell's entry outside the sparsity pattern");
+                slots[(std::size_t(index) * dpc + a) * dpc + b] = static_cast<unsigned int>(slot);
+              }
         }
     std::vector<bool> surface(pattern.n_rows(), false);
     for (auto d : mesh.surface_dofs()) surface[d] = true;
@@ -761,22 +774,25 @@ struct LaplaceSolver::Assembly
             }
         },
         64);
-    if (folded) throw std::runtime_error("inverted or degenerate cell at x = " + std::to_string(folded_x.load()) + " m");
+    if (folded) throw_folded_cell(folded_x.load());
   }
 };
 
 LaplaceSolver::~LaplaceSolver() = default;
 
+bool LaplaceSolver::supernodal_factor() const { return cholmod_ && cholmod_->L->is_super; }
+
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
                              LinearSolverType solver)
-  : mesh_(mesh), n_q_(quadrature_points), refactorization_interval_(std::max(1u, refactorization_interval))
+  : mesh_(mesh), refactorization_interval_(std::max(1u, refactorization_interval))
 {
   if (mesh.distributed())
     {
       if (solver != LinearSolverType::mumps && solver != LinearSolverType::amg)
         throw std::invalid_argument("a distributed mesh needs FNPT/Mesh/Linear solver = mumps or amg");
       distributed_ = std::make_unique<Distributed>(mesh, solver, refactorization_interval_);
-      assembly_ = std::make_unique<Assembly>(CellStiffness(mesh.fe(), n_q_), SideFaceLoad(mesh.fe(), n_q_));
+      assembly_ = std::make_unique<Assembly>(CellStiffness(mesh.fe(), quadrature_points),
+                                             SideFaceLoad(mesh.fe(), quadrature_points));
       return;
     }
   DynamicSparsityPattern dsp(mesh.dof_handler().n_dofs());
@@ -793,7 +809,8 @@ LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_poin
     throw std::invalid_argument("CHOLMOD and UMFPACK are serial: with mpirun choose FNPT/Mesh/Linear solver = mumps or amg");
   else if (solver == LinearSolverType::cholmod)
     cholmod_ = std::make_unique<Cholmod>(sparsity_);
-  assembly_ = std::make_unique<Assembly>(mesh, sparsity_, CellStiffness(mesh.fe(), n_q_), SideFaceLoad(mesh.fe(), n_q_));
+  assembly_ = std::make_unique<Assembly>(mesh, sparsity_, CellStiffness(mesh.fe(), quadrature_points),
+                                         SideFaceLoad(mesh.fe(), quadrature_points));
   // Ac's Dirichlet rows and columns: the identity, set once (the assembly copies the rest).
   for (auto d : mesh.surface_dofs()) Ac_.set(d, d, 1.0);
 }

@@ -6,7 +6,7 @@
 //
 // The stiffness matrix A_ij = int grad N_i . grad N_j is assembled unconstrained on a fixed
 // sparsity pattern; the Dirichlet rows and columns of a copy Ac are replaced by the identity
-// and Ac (symmetric positive definite) is factorised once per geometry: CHOLMOD supernodal
+// and Ac (symmetric positive definite) is factorised once per geometry: CHOLMOD sparse
 // Cholesky with one symbolic analysis per run (default), UMFPACK through deal.II, or PETSc (MUMPS
 // Cholesky, or CG with BoomerAMG) on the MPI ranks' rows (FnptConfig::linear_solver). A
 // Dirichlet solve is a lifting: phi = g + Ac^-1 (f - A g) with g the surface values. The same
@@ -54,8 +54,9 @@ public:
                 LinearSolverType solver = LinearSolverType::cholmod);
   ~LaplaceSolver();
 
-  /// Assembles A on the mesh's current mapping and factorises Ac (or, between
-  /// refactorisations, keeps the last factorisation as the preconditioner of CG).
+  /// Assembles A on the mesh's current geometry (its nodal positions after the last move()) and
+  /// factorises Ac (or, between refactorisations, keeps the last factorisation as the
+  /// preconditioner of CG).
   void assemble_and_factorize();
 
   /// Neumann load f_i = int N_i g ds on the wavemaker (x = 0) and the far wall (x = L), with
@@ -82,10 +83,12 @@ public:
   std::size_t n_dofs() const { return mesh_.dof_handler().n_dofs(); }
   const SolverTimings &timings() const { return timings_; }
   const dealii::SparseMatrix<double> &matrix() const { return A_; }
+  /// The CHOLMOD factor is supernodal (LL^T) rather than simplicial (LDL^T): CHOLMOD's own choice
+  /// from the flops per entry of L (false for the other solvers).
+  bool supernodal_factor() const;
 
 private:
   const FlumeMesh &mesh_;
-  unsigned int n_q_;
   dealii::SparsityPattern sparsity_;
   dealii::SparseMatrix<double> A_, Ac_;
   // The stiffness kernel and, on a replicated mesh, the coloured cells and A's value slots of
@@ -103,8 +106,8 @@ private:
   // PETSc backend (laplace_solver.cc): distributed copy of Ac, its KSP, the MPI layout.
   struct Petsc;
   std::unique_ptr<Petsc> petsc_;
-  // CHOLMOD backend (laplace_solver.cc): Ac in compressed columns, its symbolic analysis (once)
-  // and numeric factor.
+  // CHOLMOD backend (laplace_solver.cc): a triangle of P Ac P^T in compressed columns, its
+  // symbolic analysis (once) and numeric factor.
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
   // Distributed-mesh backend (laplace_solver.cc): PETSc A and Ac assembled on this rank's cells.

@@ -16,21 +16,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 using namespace hyflume::fnpt;
 using namespace dealii;
 
 namespace {
-FnptConfig flume(unsigned int degree)
+FnptConfig flume(unsigned int degree, unsigned int cells_x = 12, unsigned int cells_z = 3)
 {
   FnptConfig c;
   c.length = 6;
   c.depth = 1;
   c.bathymetry = {{0.0, 1.0}, {2.0, 1.0}, {5.0, 0.6}}; // a 1:7.5 slope
   c.fe_degree = degree;
-  c.cells_x = 12;
-  c.cells_z = 3;
+  c.cells_x = cells_x;
+  c.cells_z = cells_z;
   return c;
 }
 
@@ -105,8 +106,11 @@ void check_geometry(FlumeMesh &mesh, unsigned int n_q, const char *what)
   const SparseMatrix<double> reference = fevalues_stiffness(mesh, pattern, n_q);
   double largest = 0;
   const double diff = largest_difference(solver.matrix(), reference, largest);
-  EXPECT_LT(diff, 1e-13 * largest) << what << ": stiffness differs from FEValues by " << diff << " (largest entry "
-                                   << largest << ")";
+  // Both computations round the nodal coordinates, |x| up to L, against cells dx wide: the
+  // Jacobians carry relative errors of about eps L / dx, and so do the entries.
+  const double round_off = std::numeric_limits<double>::epsilon() * mesh.length() / (mesh.length() / mesh.cells_x());
+  EXPECT_LT(diff, 32 * round_off * largest) << what << ": stiffness differs from FEValues by " << diff
+                                            << " (largest entry " << largest << ", eps L/dx = " << round_off << ")";
   // Symmetric to the last bit (Cholesky and CG need it).
   for (types::global_dof_index r = 0; r < solver.matrix().m(); ++r)
     for (auto it = solver.matrix().begin(r); it != solver.matrix().end(r); ++it)
@@ -139,22 +143,43 @@ TEST(FnptAssembly, StiffnessAndLoadsMatchFEValuesOnCurvedCellsForQ1ToQ4)
 
 TEST(FnptAssembly, StiffnessAndLoadsMatchFEValuesWithAMovedPaddle)
 {
-  FnptConfig c = flume(2);
-  c.bathymetry.clear();
+  const FnptConfig c = flume(2);
   FlumeMesh mesh(c);
-  mesh.set_paddle(0.25, 3.0); // the columns within 3 m compressed toward the far wall
+  mesh.set_paddle(0.25, 3.0); // the columns within 3 m compressed toward the far wall, over the slope
   mesh.move(wavy_surface(mesh));
   check_geometry(mesh, 4, "moved paddle");
 }
 
-TEST(FnptAssembly, CholmodSolvesAsUmfpack)
+TEST(FnptAssembly, ThreadsGiveTheSameMatrixBitForBit)
 {
-  const FnptConfig c = flume(2);
+  // 1200 cells, 300 per colour: several chunks of 64 cells per colour run at once on two threads
+  // (a 75 m flume, so that the cells stay about square).
+  FnptConfig c = flume(2, 300, 4);
+  c.length = 75;
   FlumeMesh mesh(c);
   mesh.move(wavy_surface(mesh));
-  LaplaceSolver cholmod(mesh, 4, 1, LinearSolverType::cholmod), umfpack(mesh, 4, 1, LinearSolverType::umfpack);
+  MultithreadInfo::set_thread_limit(1);
+  LaplaceSolver one(mesh, 4);
+  one.assemble_and_factorize();
+  MultithreadInfo::set_thread_limit(2);
+  LaplaceSolver two(mesh, 4);
+  two.assemble_and_factorize();
+  MultithreadInfo::set_thread_limit();
+  for (types::global_dof_index r = 0; r < one.matrix().m(); ++r)
+    for (auto it = one.matrix().begin(r); it != one.matrix().end(r); ++it)
+      ASSERT_EQ(it->value(), two.matrix()(r, it->column())) << "row " << r;
+  check_geometry(mesh, 4, "300 x 4 cells");
+}
+
+/// phi from both solvers of the same problem, and the checks that make it the Laplace solution:
+/// phi = the surface values on the surface, (A phi - f) = 0 on the other rows.
+void check_solvers(const FlumeMesh &mesh, const char *what, bool expect_supernodal)
+{
+  LaplaceSolver cholmod(mesh, mesh.degree() + 2, 1, LinearSolverType::cholmod),
+    umfpack(mesh, mesh.degree() + 2, 1, LinearSolverType::umfpack);
   cholmod.assemble_and_factorize();
   umfpack.assemble_and_factorize();
+  EXPECT_EQ(cholmod.supernodal_factor(), expect_supernodal) << what;
   std::vector<double> surface;
   for (double x : mesh.surface().x()) surface.push_back(std::sin(x));
   Vector<double> f;
@@ -164,8 +189,41 @@ TEST(FnptAssembly, CholmodSolvesAsUmfpack)
   umfpack.solve(surface, f, b);
   Vector<double> d = a;
   d -= b;
-  EXPECT_LT(d.linfty_norm(), 1e-11 * a.linfty_norm());
-  EXPECT_GT(a.linfty_norm(), 0.5);
+  EXPECT_LT(d.linfty_norm(), 1e-11 * a.linfty_norm()) << what;
+  EXPECT_GT(a.linfty_norm(), 0.5) << what;
+  const auto &surf = mesh.surface_dofs();
+  std::vector<bool> on_surface(a.size(), false);
+  for (std::size_t k = 0; k < surf.size(); ++k)
+    {
+      on_surface[surf[k]] = true;
+      EXPECT_EQ(a[surf[k]], surface[k]) << what << ": surface node " << k;
+    }
+  Vector<double> residual(a.size());
+  cholmod.matrix().vmult(residual, a);
+  residual -= f;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!on_surface[i]) worst = std::max(worst, std::abs(residual[i]));
+  EXPECT_LT(worst, 1e-11 * f.linfty_norm()) << what << ": A phi - f off the surface";
+}
+
+TEST(FnptAssembly, CholmodSolvesAsUmfpack)
+{
+  // Q2 on a shallow strip: CHOLMOD picks the simplicial factor.
+  const FnptConfig c = flume(2);
+  FlumeMesh mesh(c);
+  mesh.move(wavy_surface(mesh));
+  check_solvers(mesh, "Q2, 12 x 3", false);
+}
+
+TEST(FnptAssembly, CholmodSolvesAsUmfpackWithASupernodalFactor)
+{
+  // 32 layers: columns deep enough for CHOLMOD's supernodal factor (the lower triangle of the
+  // permuted matrix).
+  const FnptConfig c = flume(2, 48, 32);
+  FlumeMesh mesh(c);
+  mesh.move(wavy_surface(mesh));
+  check_solvers(mesh, "Q2, 48 x 32", true);
 }
 
 TEST(FnptAssembly, AFoldedCellIsReportedWithItsPlace)
@@ -184,7 +242,10 @@ TEST(FnptAssembly, AFoldedCellIsReportedWithItsPlace)
     }
   catch (const std::runtime_error &e)
     {
-      EXPECT_NE(std::string(e.what()).find("inverted or degenerate cell at x = "), std::string::npos) << e.what();
+      const std::string what = e.what(), prefix = "inverted or degenerate cell at x = ";
+      ASSERT_NE(what.find(prefix), std::string::npos) << what;
+      // The node driven below the bed is at x = 3 m; the folded cells are on either side of it.
+      EXPECT_NEAR(std::stod(what.substr(what.find(prefix) + prefix.size())), 3.0, 0.5) << what;
     }
 }
 
