@@ -564,31 +564,28 @@ struct LaplaceSolver::Distributed
 // CHOLMOD backend: Ac is symmetric positive definite (identity on the Dirichlet rows and
 // columns) with a sparsity pattern fixed for the whole run, so the fill-reducing ordering and the
 // symbolic factorisation are done once (cholmod_analyze) and every refactorisation is numeric only
-// (cholmod_factorize; Chen, Davis, Hager & Rajamanickam 2008). CHOLMOD_AUTO picks the simplicial
-// LDL^T for the flumes of a few layers (few flops per entry of L; Q2 up to 16 layers) and the
-// supernodal LL^T for deep ones (Q2 with 32 layers and more; ctest FnptAssembly.*). Forcing the
-// supernodal factor on the 4-layer flume, whose dense blocks are tiny, was 13 times slower at
-// 14.7k dofs (docs/performance.md, stop 26).
-// CHOLMOD is handed the matrix already permuted, P Ac P^T with the ordering P of a first
-// analysis, and analyses that with the natural ordering, in the triangle its factorisation reads
-// (the upper one for a simplicial factor, the lower one for a supernodal one): then
-// cholmod_factorize uses the matrix as given, where with its own ordering it would permute and
-// transpose it at every factorisation (cholmod_factorize.c; 6 % of an FNPT step). The solves
-// permute b and x themselves.
+// (cholmod_factorize; Davis & Hager 1999, Chen, Davis, Hager & Rajamanickam 2008), always the
+// simplicial LDL^T: with Debian's reference BLAS the supernodal LL^T, which CHOLMOD_AUTO would pick
+// from 32 layers on (Q2), was slower at every depth measured: 13 times at 4 layers, 4.8 / 3.0 /
+// 1.9 times at 16 / 32 / 64 layers (docs/performance.md, stop 26).
+// CHOLMOD is handed the upper triangle of the matrix already permuted, P Ac P^T with the ordering P
+// of a first analysis, and analyses that with the natural ordering: then cholmod_factorize uses
+// the matrix as given, where with its own ordering it would permute and transpose it at every
+// factorisation (cholmod_factorize.c; 6 % of an FNPT step). The solves permute b and x themselves.
 
 struct LaplaceSolver::Cholmod
 {
   cholmod_common common;
-  cholmod_sparse *A = nullptr; // a triangle of P Ac P^T, compressed columns
+  cholmod_sparse *A = nullptr; // the upper triangle of P Ac P^T, compressed columns
   cholmod_factor *L = nullptr;
   cholmod_dense *B = nullptr, *X = nullptr, *Y = nullptr, *E = nullptr;
   std::vector<std::size_t> source; // for each CSC position of A, the global index of its entry of Ac
   std::vector<int> perm;           // row i of P Ac P^T is row perm[i] of Ac
   std::size_t n = 0;
 
-  /// The lower (or upper) triangle of the pattern, its rows and columns permuted by pinv
-  /// (identity if empty), in compressed columns with sorted rows; fills `source`.
-  cholmod_sparse *triangle(const SparsityPattern &pattern, const std::vector<int> &pinv, bool upper)
+  /// The upper triangle of the pattern, its rows and columns permuted by pinv (identity if empty),
+  /// in compressed columns with sorted rows; fills `source`.
+  cholmod_sparse *upper_triangle(const SparsityPattern &pattern, const std::vector<int> &pinv)
   {
     const auto to = [&](std::size_t i) { return pinv.empty() ? i : static_cast<std::size_t>(pinv[i]); };
     std::vector<std::vector<std::pair<std::size_t, std::size_t>>> cols(n); // (row, global index in Ac)
@@ -598,13 +595,12 @@ struct LaplaceSolver::Cholmod
         if (it->column() >= r)
           {
             // Each pair {r, c} once (the upper half of the symmetric CSR rows), at its position
-            // in the chosen triangle of the permuted matrix.
+            // in the upper triangle of the permuted matrix: column max, row min.
             const std::size_t i = to(r), j = to(it->column());
-            if (upper) cols[std::max(i, j)].push_back({std::min(i, j), it->global_index()});
-            else cols[std::min(i, j)].push_back({std::max(i, j), it->global_index()});
+            cols[std::max(i, j)].push_back({std::min(i, j), it->global_index()});
             ++kept;
           }
-    cholmod_sparse *M = cholmod_allocate_sparse(n, n, kept, /*sorted*/ 1, /*packed*/ 1, upper ? 1 : -1,
+    cholmod_sparse *M = cholmod_allocate_sparse(n, n, kept, /*sorted*/ 1, /*packed*/ 1, /*stype upper*/ 1,
                                                 CHOLMOD_REAL, &common);
     if (!M) throw std::runtime_error("CHOLMOD: cannot allocate the matrix");
     auto *Mp = static_cast<int *>(M->p);
@@ -629,24 +625,22 @@ struct LaplaceSolver::Cholmod
   {
     cholmod_start(&common);
     n = pattern.n_rows();
-    common.supernodal = CHOLMOD_AUTO;
+    common.supernodal = CHOLMOD_SIMPLICIAL;
     // The fill-reducing ordering (CHOLMOD's default choice, postordered) from the pattern.
-    cholmod_sparse *A0 = triangle(pattern, {}, false);
+    cholmod_sparse *A0 = upper_triangle(pattern, {});
     cholmod_factor *L0 = cholmod_analyze(A0, &common);
     cholmod_free_sparse(&A0, &common);
     if (!L0 || common.status < CHOLMOD_OK) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
     const auto *P = static_cast<const int *>(L0->Perm);
     perm.assign(P, P + n);
-    const bool supernodal = L0->is_super;
     cholmod_free_factor(&L0, &common);
     std::vector<int> pinv(n);
     for (std::size_t i = 0; i < n; ++i) pinv[perm[i]] = static_cast<int>(i);
     // The permuted matrix, analysed as it stands (already postordered).
-    A = triangle(pattern, pinv, !supernodal);
+    A = upper_triangle(pattern, pinv);
     common.nmethods = 1;
     common.method[0].ordering = CHOLMOD_NATURAL;
     common.postorder = 0;
-    common.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL; // the first analysis's choice
     L = cholmod_analyze(A, &common);
     if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL)
       throw std::runtime_error("CHOLMOD: symbolic analysis of the permuted matrix failed");
@@ -780,7 +774,6 @@ struct LaplaceSolver::Assembly
 
 LaplaceSolver::~LaplaceSolver() = default;
 
-bool LaplaceSolver::supernodal_factor() const { return cholmod_ && cholmod_->L->is_super; }
 
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
                              LinearSolverType solver)

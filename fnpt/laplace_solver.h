@@ -83,9 +83,6 @@ public:
   std::size_t n_dofs() const { return mesh_.dof_handler().n_dofs(); }
   const SolverTimings &timings() const { return timings_; }
   const dealii::SparseMatrix<double> &matrix() const { return A_; }
-  /// The CHOLMOD factor is supernodal (LL^T) rather than simplicial (LDL^T): CHOLMOD's own choice
-  /// from the flops per entry of L (false for the other solvers).
-  bool supernodal_factor() const;
 
 private:
   const FlumeMesh &mesh_;

@@ -173,13 +173,12 @@ TEST(FnptAssembly, ThreadsGiveTheSameMatrixBitForBit)
 
 /// phi from both solvers of the same problem, and the checks that make it the Laplace solution:
 /// phi = the surface values on the surface, (A phi - f) = 0 on the other rows.
-void check_solvers(const FlumeMesh &mesh, const char *what, bool expect_supernodal)
+void check_solvers(const FlumeMesh &mesh, const char *what)
 {
   LaplaceSolver cholmod(mesh, mesh.degree() + 2, 1, LinearSolverType::cholmod),
     umfpack(mesh, mesh.degree() + 2, 1, LinearSolverType::umfpack);
   cholmod.assemble_and_factorize();
   umfpack.assemble_and_factorize();
-  EXPECT_EQ(cholmod.supernodal_factor(), expect_supernodal) << what;
   std::vector<double> surface;
   for (double x : mesh.surface().x()) surface.push_back(std::sin(x));
   Vector<double> f;
@@ -209,21 +208,14 @@ void check_solvers(const FlumeMesh &mesh, const char *what, bool expect_supernod
 
 TEST(FnptAssembly, CholmodSolvesAsUmfpack)
 {
-  // Q2 on a shallow strip: CHOLMOD picks the simplicial factor.
-  const FnptConfig c = flume(2);
-  FlumeMesh mesh(c);
-  mesh.move(wavy_surface(mesh));
-  check_solvers(mesh, "Q2, 12 x 3", false);
-}
-
-TEST(FnptAssembly, CholmodSolvesAsUmfpackWithASupernodalFactor)
-{
-  // 32 layers: columns deep enough for CHOLMOD's supernodal factor (the lower triangle of the
-  // permuted matrix).
-  const FnptConfig c = flume(2, 48, 32);
-  FlumeMesh mesh(c);
-  mesh.move(wavy_surface(mesh));
-  check_solvers(mesh, "Q2, 48 x 32", true);
+  // A shallow strip, and 32 layers (where CHOLMOD_AUTO would have chosen a supernodal factor).
+  for (const auto &[nx, nz] : {std::pair{12u, 3u}, std::pair{48u, 32u}})
+    {
+      const FnptConfig c = flume(2, nx, nz);
+      FlumeMesh mesh(c);
+      mesh.move(wavy_surface(mesh));
+      check_solvers(mesh, ("Q2, " + std::to_string(nx) + " x " + std::to_string(nz)).c_str());
+    }
 }
 
 TEST(FnptAssembly, AFoldedCellIsReportedWithItsPlace)
