@@ -67,7 +67,7 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "stalls). 1: factorise every stage. With mumps or amg: rebuild the factorisation or the AMG hierarchy "
           "every N stages, CG on the current matrix in between.");
   declare(prm, "Linear solver", "cholmod", Patterns::Selection("cholmod|umfpack|mumps|amg"), "-",
-          "cholmod: supernodal sparse Cholesky (SuiteSparse CHOLMOD; ordering and symbolic analysis once, "
+          "cholmod: sparse Cholesky LDL^T (SuiteSparse CHOLMOD; ordering and symbolic analysis once, "
           "numeric factorisation per geometry), serial, the fastest measured (docs/performance.md); umfpack: "
           "sparse LU (UMFPACK through deal.II), serial; mumps: sparse direct Cholesky (MUMPS through "
           "PETSc); amg: CG to 1e-12 with hypre BoomerAMG (PETSc). mumps and amg distribute the matrix rows over "

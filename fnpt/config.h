@@ -169,7 +169,7 @@ struct FnptConfig
   // current matrix preconditioned by the last factorisation (the geometry changes little over a
   // few RK stages, so a few CG iterations reach 1e-12). 1: a fresh factorisation every stage.
   unsigned int refactorization_interval = 1;
-  // Linear solver of the Laplace problems: CHOLMOD (supernodal Cholesky, serial, symbolic analysis
+  // Linear solver of the Laplace problems: CHOLMOD (sparse Cholesky LDL^T, serial, symbolic analysis
   // once: the sparsity pattern never changes); UMFPACK (LU, serial, deal.II); MUMPS (PETSc, direct,
   // MPI-parallel); CG with hypre BoomerAMG (PETSc, MPI-parallel). With MUMPS or AMG the rows of
   // the matrix are distributed over the MPI ranks (mpirun); the mesh and the assembly are

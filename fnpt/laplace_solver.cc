@@ -642,7 +642,7 @@ struct LaplaceSolver::Cholmod
     common.method[0].ordering = CHOLMOD_NATURAL;
     common.postorder = 0;
     L = cholmod_analyze(A, &common);
-    if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL)
+    if (!L || common.status < CHOLMOD_OK || L->ordering != CHOLMOD_NATURAL || L->is_super)
       throw std::runtime_error("CHOLMOD: symbolic analysis of the permuted matrix failed");
     B = cholmod_zeros(n, 1, CHOLMOD_REAL, &common);
   }
@@ -662,8 +662,14 @@ struct LaplaceSolver::Cholmod
     const double *values = value_array(Ac);
     for (std::size_t pos = 0; pos < source.size(); ++pos) Ax[pos] = values[source[pos]];
     cholmod_factorize(A, L, &common);
-    if (common.status != CHOLMOD_OK)
-      throw std::runtime_error(common.status == CHOLMOD_NOT_POSDEF
+    // The simplicial LDL^T reports CHOLMOD_NOT_POSDEF only on an exactly zero pivot, so D > 0 is
+    // checked here (the first entry of each column of the factor is its D).
+    bool positive = common.status == CHOLMOD_OK;
+    const auto *Lp = static_cast<const int *>(L->p);
+    const auto *Lx = static_cast<const double *>(L->x);
+    for (std::size_t k = 0; positive && k < n; ++k) positive = Lx[Lp[k]] > 0;
+    if (!positive)
+      throw std::runtime_error(common.status == CHOLMOD_OK || common.status == CHOLMOD_NOT_POSDEF
                                  ? "CHOLMOD: the Laplace matrix is not positive definite (folded mesh?)"
                                  : "CHOLMOD: numeric factorisation failed (status " + std::to_string(common.status) + ")");
   }
@@ -773,7 +779,6 @@ struct LaplaceSolver::Assembly
 };
 
 LaplaceSolver::~LaplaceSolver() = default;
-
 
 LaplaceSolver::LaplaceSolver(const FlumeMesh &mesh, unsigned int quadrature_points, unsigned int refactorization_interval,
                              LinearSolverType solver)
@@ -993,7 +998,17 @@ void LaplaceSolver::surface_flux(const Vector<double> &phi, const Vector<double>
 
 double LaplaceSolver::dirichlet_energy(const Vector<double> &phi) const
 {
-  return distributed_ ? distributed_->dirichlet_energy(phi) : A_.matrix_norm_square(phi);
+  if (distributed_) return distributed_->dirichlet_energy(phi);
+  // phi . (A phi) summed in order: deal.II's SparseMatrix::matrix_norm_square sums the rows'
+  // parts in the order the threads finish them, so on two threads the energy (probes.csv) came
+  // out different in the last bits from run to run, and a resumed run did not repeat it bit for
+  // bit (ctest FnptCheckpoint.ARestoredTankContinuesBitForBit on two threads). vmult computes each
+  // row on its own, whatever the threads.
+  Vector<double> Aphi(phi.size());
+  A_.vmult(Aphi, phi);
+  double e = 0;
+  for (std::size_t i = 0; i < phi.size(); ++i) e += phi[i] * Aphi[i];
+  return e;
 }
 
 } // namespace hyflume::fnpt

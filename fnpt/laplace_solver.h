@@ -103,8 +103,8 @@ private:
   // PETSc backend (laplace_solver.cc): distributed copy of Ac, its KSP, the MPI layout.
   struct Petsc;
   std::unique_ptr<Petsc> petsc_;
-  // CHOLMOD backend (laplace_solver.cc): a triangle of P Ac P^T in compressed columns, its
-  // symbolic analysis (once) and numeric factor.
+  // CHOLMOD backend (laplace_solver.cc): the upper triangle of P Ac P^T in compressed columns,
+  // its symbolic analysis (once) and numeric factor.
   struct Cholmod;
   std::unique_ptr<Cholmod> cholmod_;
   // Distributed-mesh backend (laplace_solver.cc): PETSc A and Ac assembled on this rank's cells.

@@ -11,7 +11,10 @@ add_executable(fnpt_tests
   test_checkpoint.cc
   test_laplace_assembly.cc)
 target_link_libraries(fnpt_tests PRIVATE hyflume_fnpt GTest::gtest_main)
-gtest_discover_tests(fnpt_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "fnpt")
+# Two deal.II threads (the suite's command sets DEAL_II_NUM_THREADS=1 for the rest): the threaded
+# assembly and the bit-for-bit checkpoint tests then run threaded; the tests that need one thread
+# set it themselves (MultithreadInfo::set_thread_limit).
+gtest_discover_tests(fnpt_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "fnpt" ENVIRONMENT "DEAL_II_NUM_THREADS=2")
 
 # The breaking stop of cases/fnpt_breaking.prm at coarse resolution (a third of the cells, twice the
 # step): exit code 3 with the location on the slope and the time in run.json and the log.

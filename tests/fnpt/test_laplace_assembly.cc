@@ -162,6 +162,11 @@ TEST(FnptAssembly, ThreadsGiveTheSameMatrixBitForBit)
   LaplaceSolver one(mesh, 4);
   one.assemble_and_factorize();
   MultithreadInfo::set_thread_limit(2);
+  if (MultithreadInfo::n_threads() < 2)
+    {
+      MultithreadInfo::set_thread_limit();
+      GTEST_SKIP() << "one thread only (DEAL_II_NUM_THREADS=1 or one core): nothing to compare";
+    }
   LaplaceSolver two(mesh, 4);
   two.assemble_and_factorize();
   MultithreadInfo::set_thread_limit();

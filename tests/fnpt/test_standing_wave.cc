@@ -133,7 +133,7 @@ TEST(FnptStandingWave, StaleFactorisationGivesTheSameWave)
   EXPECT_GT(ts.cg_solves, 0u);
 }
 
-// The serial direct solvers agree: CHOLMOD (supernodal Cholesky, the default) and UMFPACK (LU) give
+// The serial direct solvers agree: CHOLMOD (sparse Cholesky LDL^T, the default) and UMFPACK (LU) give
 // the same standing wave to round-off over 60 steps, with a fresh factorisation every stage and with
 // the stale-factorisation CG.
 TEST(FnptStandingWave, CholmodAndUmfpackGiveTheSameWave)
