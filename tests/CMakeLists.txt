@@ -117,11 +117,13 @@ add_test(NAME cli.ensemble_script
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/../scripts
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
 set_tests_properties(cli.ensemble_script PROPERTIES LABELS "cli")
-# The same for FNPT runs: moving paddle, ABM4, the breaking monitor, two MPI ranks, SIGTERM.
+# The same for FNPT runs: moving paddle, ABM4, the breaking monitor, two MPI ranks, SIGTERM. On two
+# deal.II threads, a user's default on this machine (the test has both cores to itself).
 add_test(NAME cli.fnpt_checkpoint_resume
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fnpt_checkpoint_resume.sh $<TARGET_FILE:hyflume>
                  ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
-set_tests_properties(cli.fnpt_checkpoint_resume PROPERTIES LABELS "cli;fnpt" TIMEOUT 180 PROCESSORS 2)
+set_tests_properties(cli.fnpt_checkpoint_resume PROPERTIES LABELS "cli;fnpt" TIMEOUT 180 PROCESSORS 2
+                     ENVIRONMENT "DEAL_II_NUM_THREADS=2")
 add_test(NAME cli.list_shows_bundled_cases
          COMMAND $<TARGET_FILE:hyflume> list)
 set_tests_properties(cli.list_shows_bundled_cases PROPERTIES
