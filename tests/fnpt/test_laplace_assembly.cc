@@ -249,8 +249,9 @@ TEST(FnptAssembly, AFoldedCellIsReportedWithItsPlace)
 // deal.II 9.4's FEValues on one thread took a MappingQCache of degree 1 for the reference mesh's
 // own Q1 mapping and reused the previous cell's Jacobians on cells that are translations of it in
 // the reference mesh (deal.II pull request 14822, fixed in 9.5): until stop 26 a Q1 flume on one
-// thread was assembled with the first cell's Jacobian in every run of such cells, and its field
-// snapshots took their velocities from it. The mapping now has degree 2 at least.
+// thread was assembled with the first cell's Jacobian in every run of such cells (its field
+// snapshots, evaluated by FEValues on the same mapping, most likely had wrong velocities too). The
+// mapping now has degree 2 at least.
 TEST(FnptAssembly, TheMappingOfAQ1MeshIsExactOnOneThread)
 {
   MultithreadInfo::set_thread_limit(1);
