@@ -21,11 +21,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <numeric>
 #include <cmath>
 #include <chrono>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -44,6 +44,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0)
 /// entry 0 is the diagonal of row 0, which a square pattern stores first.
 const double *value_array(const SparseMatrix<double> &m) { return &m(0, 0); }
 double *value_array(SparseMatrix<double> &m) { return &m(0, 0); }
+
+/// Nodes per cell of the elements the kernels below take: Q1 to Q4 (the case file's range).
+constexpr unsigned int max_dofs_per_cell = 25;
+
+/// dpc, checked to be that of Q1 to Q4.
+unsigned int checked_dofs_per_cell(const FiniteElement<2> &fe)
+{
+  const unsigned int dpc = fe.n_dofs_per_cell();
+  if (dpc != 4 && dpc != 9 && dpc != 16 && dpc != max_dofs_per_cell)
+    throw std::invalid_argument("FNPT Laplace solver: element degree 1 to 4 only");
+  return dpc;
+}
 
 /// The error of a cell whose det J is not positive (or NaN) somewhere: the mesh folded.
 [[noreturn]] void throw_folded_cell(double x)
@@ -69,10 +81,8 @@ class CellStiffness
 {
 public:
   CellStiffness(const FiniteElement<2> &fe, unsigned int n_q_1d)
-    : dpc_(fe.n_dofs_per_cell())
+    : dpc_(checked_dofs_per_cell(fe))
   {
-    if (dpc_ != 4 && dpc_ != 9 && dpc_ != 16 && dpc_ != 25)
-      throw std::invalid_argument("CellStiffness: element degree 1 to 4 only");
     const QGauss<2> quadrature(n_q_1d);
     nq_ = quadrature.size();
     w_ = quadrature.get_weights();
@@ -159,7 +169,7 @@ class SideFaceLoad
 {
 public:
   SideFaceLoad(const FiniteElement<2> &fe, unsigned int n_q)
-    : dpc_(fe.n_dofs_per_cell())
+    : dpc_(checked_dofs_per_cell(fe))
   {
     const QGauss<1> quadrature(n_q);
     w_ = quadrature.get_weights();
@@ -181,7 +191,7 @@ public:
            Vector<double> &f) const
   {
     const auto &dofs = mesh.cell_dofs(index);
-    double X[25], Z[25]; // Q4 at most (CellStiffness)
+    double X[max_dofs_per_cell], Z[max_dofs_per_cell];
     mesh.cell_node_positions(index, X, Z);
     for (unsigned int q = 0; q < w_.size(); ++q)
       {
@@ -206,7 +216,7 @@ private:
 /// Centre x of a cell (for the message on a folded cell).
 double cell_centre_x(const FlumeMesh &mesh, unsigned int index)
 {
-  double X[25], Z[25];
+  double X[max_dofs_per_cell], Z[max_dofs_per_cell];
   mesh.cell_node_positions(index, X, Z);
   const std::size_t n = mesh.cell_dofs(index).size();
   return std::accumulate(X, X + n, 0.0) / n;
