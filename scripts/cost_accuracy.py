@@ -11,6 +11,14 @@ the same quantities against the finest run (self-convergence), and the Martin & 
 against the experiment. Writes cost_accuracy.png and results.json into docs/validation/cost_accuracy/
 (its README.md is written by hand from them).
 
+With --time-step, the SPH time step instead of the particle spacing: the acoustic CFL number
+(symplectic, 0.3 ... 1.5, and RK4, 0.6 ... 2.4) and the numerical sound speed (5 ... 20 sqrt(g H))
+on the Zhou dam break (H/dp = 50 and, for the CFL, 100), the Martin & Moyce column (a/dp = 50) and
+the first-mode standing wave (depth/dp = 50: period against linear theory, kinetic-energy decay
+against seed eq. 5.11) and the resonant sloshing (CFL 0.6 ... 1.2: the wall elevation against the
+FNPT tank); each against its reference and against the run with the smallest step; writes
+time_step.png and time_step_results.json (about 15 minutes).
+
 With --fnpt, the FNPT flume instead (cases/fnpt_flume_regular.prm made 12 wavelengths long plus a
 two-wavelength damping zone, stroke 0.01 m so that linear theory holds): the first-harmonic wave
 height 1 and 9 wavelengths from the paddle against the linear piston transfer function, and the
@@ -19,7 +27,7 @@ and 25 ... 100 steps per period, against the wall seconds per wave period; write
 fnpt_cost_accuracy.png and fnpt_results.json.
 
 usage: cost_accuracy.py [--build build] [--work docs/validation/work/cost] [--threads 2]
-                        [--zhou 20,30,50,70,100,140] [--mm 25,50,100] [--fnpt]
+                        [--zhou 20,30,50,70,100,140] [--mm 25,50,100] [--fnpt] [--time-step [--plot-only]]
 Run it on an idle machine (the wall times are the cost axis). About 5 minutes with the defaults.
 """
 import argparse
@@ -37,7 +45,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 from refdata import probes, refdata  # noqa: E402
-from validate_dambreak import (A_MM, G, H_ZHOU, first_two, front_errors, impact_time, run,  # noqa: E402
+from validate_dambreak import (A_MM, G, H_ZHOU, first_two, front_errors, highpass_rms, impact_time, run,  # noqa: E402
                                sensor_metrics, window_mean)
 from fnpt_validation import harmonics, wavenumber  # noqa: E402
 
@@ -62,11 +70,19 @@ def main():
     ap.add_argument("--zhou", type=ints, default=[20, 30, 50, 70, 100, 140])
     ap.add_argument("--mm", type=ints, default=[25, 50, 100])
     ap.add_argument("--fnpt", action="store_true", help="the FNPT flume instead of the SPH dam breaks")
+    ap.add_argument("--time-step", action="store_true",
+                    help="the SPH time step (CFL number, sound speed, integrator) instead of the resolution")
+    ap.add_argument("--plot-only", action="store_true", help="with --time-step: redraw from time_step_results.json")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
     if a.fnpt:
         return fnpt_flume(a)
+    if a.time_step:
+        if a.plot_only:
+            with open(os.path.join(a.out, "time_step_results.json")) as f:
+                return plot_time_step(a, json.load(f))
+        return time_step_study(a)
     threads = [f"--threads={a.threads}"]
     norm = 1000 * G * H_ZHOU
     exp1 = refdata("dambreak_zhou_buchner_pressure_P1_exp.csv")
@@ -155,6 +171,200 @@ def main():
               f"mean P1 {100 * r['P1']['mean_error']:+.1f} %, P1_adami {100 * r['P1_adami']['mean_error']:+.1f} %")
     for n in a.mm:
         print(f"M&M a/dp={n}: {mm[n]['wall_seconds_per_simulated_second']:.2f} s/s, front max {100 * mm[n]['front_error_max']:.1f} %")
+
+
+# The time-step variants: (group, integrator, CFL, sound speed factor). The case files' defaults are
+# symplectic at CFL 0.6 (`SPH/Time stepping/CFL = 0`) and a sound speed 10 sqrt(g H).
+TIME_STEP_VARIANTS = ([("CFL", "symplectic", c, 10) for c in (0.3, 0.45, 0.6, 0.75, 0.9, 1.2, 1.5)]
+                      + [("sound speed", "symplectic", 0.6, f) for f in (5, 7, 14, 20)]
+                      + [("RK4", "rk4", c, 10) for c in (0.6, 1.2, 1.8, 2.4)])
+# Which variants each case runs (all of them unless listed): the finer Zhou run and the standing
+# wave, which cost 5-10 times more, take a subset.
+TIME_STEP_SUBSETS = {"zhou_100": [("CFL", "symplectic", c, 10) for c in (0.3, 0.6, 0.9, 1.2)],
+                     "resonant": [("CFL", "symplectic", c, 10) for c in (0.6, 0.9, 1.2)],
+                     "standing_50": ([("CFL", "symplectic", c, 10) for c in (0.3, 0.6, 0.9, 1.2)]
+                                     + [("sound speed", "symplectic", 0.6, f) for f in (5, 7, 20)]
+                                     + [("RK4", "rk4", c, 10) for c in (1.2, 2.4)])}
+
+def reference_key(runs):
+    """The run each case's others are compared with: the smallest symplectic CFL at the default
+    sound speed (0.3; 0.6 for the resonant sloshing, whose independent reference is the FNPT tank)."""
+    cfl = min(r["cfl"] for r in runs.values() if r["group"] == "CFL")
+    return f"symplectic_cfl{cfl}_c10"
+
+
+def time_step_study(a):
+    """Accuracy against cost of the SPH time step: the acoustic CFL number, the numerical sound
+    speed (which sets the step through the CFL, dt = CFL h / (c0 + |u|max)) and the integrator."""
+    threads = [f"--threads={a.threads}"]
+    norm = 1000 * G * H_ZHOU
+    exp1 = refdata("dambreak_zhou_buchner_pressure_P1_exp.csv")
+    Tx, Px = exp1["T_t_sqrt_g_over_H"], exp1["p1_over_rho_g_H"]
+    exp = {"impact_T": impact_time(Tx, Px), "mean_3_5": window_mean(Tx, Px, 3, 5)}
+    mm_exp = refdata("martin_moyce_1952_surge_front_a2.25in_pysph.csv")
+    Te, Ze = first_two(mm_exp)
+    from validate_sph_motion import standing_metrics  # noqa: E402 (the standing-wave report's analysis)
+
+    # The Zhou runs go to T = 5.3, so that the pressure noise over 3 <= T <= 5 has its moving average.
+    zhou_end = f"Time/End time={5.3 / np.sqrt(G / H_ZHOU):.4f}"
+    cases = {"zhou_50": ("dambreak_zhou.prm", [f"SPH/Particle spacing={H_ZHOU / 50}", zhou_end]),
+             "zhou_100": ("dambreak_zhou.prm", [f"SPH/Particle spacing={H_ZHOU / 100}", zhou_end]),
+             "mm_50": ("dambreak_martin_moyce.prm", [f"SPH/Particle spacing={A_MM / 50}"]),
+             "standing_50": ("standing_wave.prm", []),
+             "resonant": ("sloshing_resonant.prm", [])}
+    # The resonant sloshing's reference: the FNPT tank on the same case (validate_sph_motion.py does
+    # the same comparison at the default step).
+    fnpt_out = os.path.join(a.work, "dt_fnpt_sloshing_resonant")
+    info = run(a.build, "fnpt_sloshing_resonant.prm", fnpt_out, ["Time/Snapshot interval=0"], threads)
+    if info["status"] != "ok":
+        sys.exit(f"cost_accuracy.py: the FNPT run {fnpt_out} stopped: {info.get('message')}")
+    fnpt = probes(fnpt_out)
+
+    def metrics(case, out, info):
+        d = probes(out)
+        if case.startswith("zhou"):
+            T = d["t"] * np.sqrt(G / H_ZHOU)
+            m = {probe: sensor_metrics(T, d[probe] / norm, exp["impact_T"], exp["mean_3_5"])
+                 for probe in ("P1", "P1_adami")}
+            m["P1_noise_3_5"] = highpass_rms(T, d["P1"] / norm, 3, 5)[0] if T[-1] >= 5.2 else float("nan")
+            return m
+        if case.startswith("mm"):
+            T = d["t"] * np.sqrt(2 * G / A_MM)
+            _, err = front_errors(T, d["front"] / A_MM, Te, Ze)
+            return {"front_error_max": float(np.max(np.abs(err))), "front_error_mean": float(np.mean(err)),
+                    "T": T.tolist(), "Z": (d["front"] / A_MM).tolist()}
+        if case == "resonant":
+            # Normalised L2 difference of the left-wall elevation (zeroed at rest) from FNPT's, 0-10 s.
+            t, eta = d["t"], d["left"] - d["left"][0]
+            m = t <= 10
+            ef = np.interp(t[m], fnpt["t"], fnpt["left"])
+            return {"l2_vs_fnpt": float(np.sqrt(np.sum((eta[m] - ef) ** 2) / np.sum(ef ** 2))),
+                    "largest_crest": float(np.max(eta[m])), "eta": eta[m].tolist(), "t": t[m].tolist()}
+        m = standing_metrics(out)
+        return {k: m[k] for k in ("period", "period_linear", "period_error", "decay_rate", "decay_rate_viscous_law", "nu")}
+
+    results = {"threads": a.threads, "experiment_zhou": exp, "cases": {}}
+    for case, (case_file, sets) in cases.items():
+        runs = {}
+        for v in TIME_STEP_SUBSETS.get(case, TIME_STEP_VARIANTS):
+            group, integrator, cfl, factor = v
+            key = f"{integrator}_cfl{cfl}_c{factor}"
+            out = os.path.join(a.work, f"dt_{case}_{key}")
+            info = run(a.build, case_file, out,
+                       sets + ["Time/Snapshot interval=0", f"SPH/Time stepping/Integrator={integrator}",
+                               f"SPH/Time stepping/CFL={cfl}", f"SPH/Sound speed factor={factor}"], threads)
+            r = cost_of(info)
+            r.update({"group": group, "integrator": integrator, "cfl": cfl, "sound_speed_factor": factor,
+                      "message": info.get("message", ""),
+                      "shifting_steps_beyond_limit": info.get("shifting_steps_beyond_limit"),
+                      "force_evaluations": info.get("force_evaluations")})
+            if info["status"] == "ok":
+                r.update(metrics(case, out, info))
+            runs[key] = r
+        ref = runs[reference_key(runs)]
+        for r in runs.values():
+            r["reference"] = reference_key(runs)
+            if r["status"] != "ok" or ref["status"] != "ok":
+                continue
+            if case.startswith("zhou"):
+                for probe in ("P1", "P1_adami"):
+                    r[probe]["impact_vs_reference"] = r[probe]["impact_T"] / ref[probe]["impact_T"] - 1
+                    r[probe]["mean_vs_reference"] = r[probe]["mean_3_5"] / ref[probe]["mean_3_5"] - 1
+            elif case.startswith("mm"):
+                sel = (np.array(ref["T"]) >= 2) & (np.array(ref["T"]) <= 5)
+                Tr, Zr = np.array(ref["T"])[sel], np.array(ref["Z"])[sel]
+                r["front_vs_reference_max"] = float(np.max(np.abs(np.interp(Tr, r["T"], r["Z"]) / Zr - 1)))
+            elif case == "resonant":
+                er = np.array(ref["eta"])
+                r["l2_vs_reference"] = float(np.sqrt(np.sum((np.interp(ref["t"], r["t"], r["eta"]) - er) ** 2)
+                                                     / np.sum(er ** 2)))
+            else:
+                r["period_vs_reference"] = r["period"] / ref["period"] - 1
+                r["decay_vs_reference"] = r["decay_rate"] / ref["decay_rate"] - 1
+        for r in runs.values():
+            for series in ("T", "Z", "t", "eta"):
+                r.pop(series, None)
+        results["cases"][case] = runs
+        print_time_step_rows(case, runs)
+    with open(os.path.join(a.out, "time_step_results.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    plot_time_step(a, results)
+
+
+def print_time_step_rows(case, runs):
+    for key, r in runs.items():
+        head = f"{case} {key}: {r['status']}, {r['steps']} steps, {r['wall_seconds_per_simulated_second']:.2f} s/s"
+        if r["status"] != "ok":
+            print(head, r["message"][:200])
+        elif case.startswith("zhou"):
+            print(head, f"impact {100 * r['P1']['impact_error']:+.1f} %, centre {100 * r['P1']['mean_error']:+.1f} %, "
+                  f"lowered {100 * r['P1_adami']['mean_error']:+.1f} %, noise {r['P1_noise_3_5']:.3f}, "
+                  f"vs ref: impact {100 * r['P1']['impact_vs_reference']:+.2f} %, lowered mean "
+                  f"{100 * r['P1_adami']['mean_vs_reference']:+.2f} %")
+        elif case.startswith("mm"):
+            print(head, f"front max {100 * r['front_error_max']:.1f} %, vs ref {100 * r['front_vs_reference_max']:.2f} %")
+        elif case == "resonant":
+            print(head, f"L2 vs FNPT {100 * r['l2_vs_fnpt']:.1f} %, largest crest {r['largest_crest']:.4f} m, "
+                  f"L2 vs ref {100 * r['l2_vs_reference']:.1f} %")
+        else:
+            print(head, f"period {100 * r['period_error']:+.2f} %, decay {r['decay_rate']:.4f} 1/s "
+                  f"(law {r['decay_rate_viscous_law']:.4f}), vs ref: period {100 * r['period_vs_reference']:+.3f} %, "
+                  f"decay {100 * r['decay_vs_reference']:+.1f} %")
+
+
+def plot_time_step(a, results):
+    """One panel per knob (symplectic CFL, sound speed, RK4 CFL): each quantity's |difference| from
+    the case's smallest-step run, and on the right axis the force evaluations per simulated second
+    against the default (symplectic, CFL 0.6, c0 = 10 sqrt(g H)), the cost that does not drift with
+    the machine's speed."""
+    quantities = (("zhou_50", lambda r: r["P1"]["impact_vs_reference"], "Zhou H/dp = 50: P1 impact time", "tab:blue"),
+                  ("zhou_50", lambda r: r["P1_adami"]["mean_vs_reference"], "Zhou 50: mean P1, lowered sensor", "tab:orange"),
+                  ("zhou_100", lambda r: r["P1_adami"]["mean_vs_reference"], "Zhou 100: mean P1, lowered sensor", "tab:brown"),
+                  ("mm_50", lambda r: r["front_vs_reference_max"], "Martin & Moyce a/dp = 50: front, worst point", "tab:green"),
+                  ("standing_50", lambda r: r["period_vs_reference"], "standing wave depth/dp = 50: period", "tab:purple"),
+                  ("standing_50", lambda r: r["decay_vs_reference"], "standing wave: kinetic-energy decay rate", "tab:red"),
+                  ("resonant", lambda r: r["l2_vs_reference"], "resonant sloshing: wall elevation (L2)", "0.3"))
+    panels = (("CFL", "cfl", "acoustic CFL number (symplectic, c0 = 10 sqrt(gH))"),
+              ("sound speed", "sound_speed_factor", "c0 / sqrt(g H) (symplectic, CFL 0.6)"),
+              ("RK4", "cfl", "acoustic CFL number (RK4, c0 = 10 sqrt(gH))"))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    for ax, (group, knob, xlabel) in zip(axes, panels):
+        for case, get, label, color in quantities:
+            runs = results["cases"].get(case, {})
+            default = runs.get("symplectic_cfl0.6_c10")
+            sel = [r for r in runs.values() if r["group"] == group]
+            if group == "sound speed" and default:
+                sel.append(default)  # the default sound speed is a point of this panel too
+            sel = sorted([r for r in sel if r["status"] == "ok"
+                          and f"{r['integrator']}_cfl{r['cfl']}_c{r['sound_speed_factor']}" != r["reference"]],
+                         key=lambda r: r[knob])
+            if sel:
+                ax.plot([r[knob] for r in sel], [max(100 * abs(get(r)), 1e-3) for r in sel], "o-", color=color,
+                        ms=4, lw=1, label=label)
+        twin = ax.twinx()
+        for case, style in (("zhou_50", "--"), ("standing_50", ":")):
+            runs = results["cases"][case]
+            base = runs["symplectic_cfl0.6_c10"]
+            base_count = base["force_evaluations"]  # the same simulated time in every run of a case
+            sel = [r for r in runs.values() if r["group"] == group and r["status"] == "ok"]
+            if group == "sound speed":
+                sel.append(base)
+            sel = sorted(sel, key=lambda r: r[knob])
+            twin.plot([r[knob] for r in sel], [r["force_evaluations"] / base_count for r in sel], style, color="k",
+                      lw=0.9, label=f"cost, {case.replace('_', ' ')} (right axis)")
+        twin.set_ylim(0, 4.2)
+        twin.set_ylabel("force evaluations / those of the default")
+        twin.legend(fontsize=6, loc="lower right")
+        ax.set_yscale("log")
+        ax.set_ylim(1e-3, 100)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("|difference| from the smallest step [%]")
+        ax.set_title(f"by {group}", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=6, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "time_step.png"), dpi=120)
+    plt.close(fig)
 
 
 def fnpt_flume(a):

@@ -180,30 +180,45 @@ def write_report(case, title, intro, rows, notes, results):
 
 
 # ---------------------------------------------------------------------------------------------
+STANDING_L, STANDING_D, STANDING_A = 2.0, 1.0, 0.1  # cases/standing_wave.prm
+
+
+def standing_metrics(out):
+    """Period and kinetic-energy decay of a run of cases/standing_wave.prm, with their references:
+    the linear period 2 pi / omega, omega^2 = g k tanh(k d), k = pi / L, and the viscous decay rate
+    4 nu k^2 of seed eq. 5.11 with nu = alpha c0 h / 8 (Monaghan 2005). Also used by
+    scripts/cost_accuracy.py --time-step."""
+    k = np.pi / STANDING_L
+    omega = np.sqrt(G * k * np.tanh(k * STANDING_D))
+    T = 2 * np.pi / omega
+    p, info = probes(out), run_info(out)
+    t, eta = p["t"], elevation(p, "left")
+    up = zero_up_crossings(t, eta - np.mean(eta))
+    Tm = float(np.mean(np.diff(up))) if len(up) > 2 else float("nan")
+    # viscous decay: kinetic energy E_k ~ exp(-4 nu k^2 t) [1 + cos(2 omega t)] (seed eq. 5.11)
+    ek = p["kinetic_energy"]
+    tm, ym = local_maxima(t, ek)
+    keep = ym > 0.2 * ek.max()
+    rate = float(-np.polyfit(tm[keep], np.log(ym[keep]), 1)[0]) if keep.sum() >= 2 else float("nan")
+    h = float(info["derived"]["smoothing_length"])
+    alpha = float(info["parameters"]["SPH"]["Artificial viscosity"])
+    c0 = float(info["derived"]["sound_speed"])
+    nu = alpha * c0 * h / 8
+    return {"period": Tm, "period_linear": T, "period_error": Tm / T - 1, "decay_rate": rate,
+            "decay_rate_viscous_law": 4 * nu * k * k, "nu": nu, "omega": omega, "t": t, "eta": eta, "ek": ek}
+
+
 def standing(build, threads):
     rows, res = [], {}
     fig, ax = plt.subplots(2, 1, figsize=(8, 7))
-    L, d, a = 2.0, 1.0, 0.1
+    L, a = STANDING_L, STANDING_A
     k = np.pi / L
-    omega = np.sqrt(G * k * np.tanh(k * d))
-    T = 2 * np.pi / omega
     for name, n in (("standing_50", 50), ("standing_100", 100)):
         out = run(build, name, threads)
-        p, pr = probes(out), params(out)
-        t, eta = p["t"], elevation(p, "left")
-        up = zero_up_crossings(t, eta - np.mean(eta))
-        Tm = float(np.mean(np.diff(up))) if len(up) > 2 else float("nan")
-        err = Tm / T - 1
-        # viscous decay: kinetic energy E_k ~ exp(-4 nu k^2 t) [1 + cos(2 omega t)] (seed eq. 5.11)
-        ek = p["kinetic_energy"]
-        tm, ym = local_maxima(t, ek)
-        keep = ym > 0.2 * ek.max()
-        rate = float(-np.polyfit(tm[keep], np.log(ym[keep]), 1)[0]) if keep.sum() >= 2 else float("nan")
-        h = float(run_info(out)["derived"]["smoothing_length"])
-        alpha = float(pr["SPH"]["Artificial viscosity"])
-        c0 = float(run_info(out)["derived"]["sound_speed"])
-        nu = alpha * c0 * h / 8
-        rate_th = 4 * nu * k * k
+        m = standing_metrics(out)
+        Tm, T, err, rate, rate_th, nu = (m[key] for key in ("period", "period_linear", "period_error", "decay_rate",
+                                                             "decay_rate_viscous_law", "nu"))
+        omega, t, eta, ek = m["omega"], m["t"], m["eta"], m["ek"]
         rows.append((f"period, depth/dp = {n}", f"{Tm:.4f} s ({100 * err:+.2f} %)", f"{T:.4f} s (linear)",
                      "within 1 %", "yes" if abs(err) < 0.01 else "**no**"))
         rows.append((f"kinetic-energy decay rate, depth/dp = {n}", f"{rate:.4f} 1/s",
