@@ -9,7 +9,10 @@ Runs (with the hyflume program of BUILD_DIR):
 and writes the figures and results.json into docs/validation/dambreak/ (its README.md is written
 by hand from them).
 
-usage: validate_dambreak.py [--build build] [--work docs/validation/work] [--quick] [--ensemble N]
+usage: validate_dambreak.py [--build build] [--work docs/validation/work] [--out docs/validation/dambreak]
+                            [--quick] [--ensemble N] [--set ENTRY=VALUE]...
+  --set: a case entry added to every run (e.g. "SPH/Time stepping/CFL=0.9"); give such a run its
+      own --work and --out, so that the committed report's figures are not overwritten.
   --quick: coarser runs (a/dp = 25/50, H/dp = 25/50) to try the pipeline in a few minutes.
   --ensemble N: also run the Zhou dam break N more times at each resolution with c0 changed by
       k parts in 1e9 (k = 1..N), far below anything physical, and report how many runs lived
@@ -56,10 +59,13 @@ def first_two(columns):
     return columns[k[0]], columns[k[1]]
 
 
+EXTRA_SETS = []  # --set: case entries added to every run
+
+
 def run(build, case, out, sets, extra=()):
     """Runs a bundled case with --set overrides (and extra arguments such as --threads=2)."""
     cmd = [os.path.join(build, "app", "hyflume"), "run", os.path.join(ROOT, "cases", case), "--out", out]
-    for s in sets:
+    for s in list(sets) + EXTRA_SETS:
         cmd += ["--set", s]
     cmd += list(extra)
     t0 = time.time()
@@ -227,7 +233,10 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "validation", "dambreak"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--ensemble", type=int, default=0, metavar="N")
+    ap.add_argument("--set", action="append", default=[], metavar="ENTRY=VALUE",
+                    help="a case entry for every run")
     a = ap.parse_args()
+    EXTRA_SETS.extend(a.set)
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
     res_mm = (25, 50) if a.quick else (50, 100)
