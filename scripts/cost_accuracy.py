@@ -74,7 +74,8 @@ def main():
                     help="the SPH time step (CFL number, sound speed, integrator) instead of the resolution")
     ap.add_argument("--plot-only", action="store_true", help="with --time-step: redraw from time_step_results.json")
     a = ap.parse_args()
-    os.makedirs(a.work, exist_ok=True)
+    if not a.plot_only:
+        os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
     if a.fnpt:
         return fnpt_flume(a)
@@ -294,13 +295,14 @@ def time_step_study(a):
 def print_time_step_rows(case, runs):
     for key, r in runs.items():
         head = f"{case} {key}: {r['status']}, {r['steps']} steps, {r['wall_seconds_per_simulated_second']:.2f} s/s"
-        if r["status"] != "ok":
-            print(head, r["message"][:200])
+        if r["status"] != "ok" or runs[r["reference"]]["status"] != "ok":
+            print(head, r["message"][:200] or f"(the reference run {r['reference']} failed)")
         elif case.startswith("zhou"):
             print(head, f"impact {100 * r['P1']['impact_error']:+.1f} %, centre {100 * r['P1']['mean_error']:+.1f} %, "
                   f"lowered {100 * r['P1_adami']['mean_error']:+.1f} %, noise {r['P1_noise_3_5']:.3f}, "
                   f"vs ref: impact {100 * r['P1']['impact_vs_reference']:+.2f} %, lowered mean "
-                  f"{100 * r['P1_adami']['mean_vs_reference']:+.2f} %")
+                  f"{100 * r['P1_adami']['mean_vs_reference']:+.2f} %, lowered impact "
+                  f"{100 * r['P1_adami']['impact_vs_reference']:+.2f} %")
         elif case.startswith("mm"):
             print(head, f"front max {100 * r['front_error_max']:.1f} %, vs ref {100 * r['front_vs_reference_max']:.2f} %")
         elif case == "resonant":
@@ -314,11 +316,15 @@ def print_time_step_rows(case, runs):
 
 def plot_time_step(a, results):
     """One panel per knob (symplectic CFL, sound speed, RK4 CFL): each quantity's |difference| from
-    the case's smallest-step run, and on the right axis the force evaluations per simulated second
-    against the default (symplectic, CFL 0.6, c0 = 10 sqrt(g H)), the cost that does not drift with
-    the machine's speed."""
+    the case's run at the smallest symplectic step, and on the right axis the force evaluations
+    against the default run (symplectic, CFL 0.6, c0 = 10 sqrt(g H)), the cost that does not drift
+    with the machine's speed. Differences below the axis floor (1e-3 %) are drawn on it, hollow."""
+    noise = lambda r: r["P1_noise_3_5"] / results["cases"]["zhou_50"][r["reference"]]["P1_noise_3_5"] - 1  # noqa: E731
     quantities = (("zhou_50", lambda r: r["P1"]["impact_vs_reference"], "Zhou H/dp = 50: P1 impact time", "tab:blue"),
+                  ("zhou_50", lambda r: r["P1_adami"]["impact_vs_reference"], "Zhou 50: impact time, lowered sensor",
+                   "tab:cyan"),
                   ("zhou_50", lambda r: r["P1_adami"]["mean_vs_reference"], "Zhou 50: mean P1, lowered sensor", "tab:orange"),
+                  ("zhou_50", noise, "Zhou 50: P1 noise, 3 ≤ T ≤ 5", "tab:pink"),
                   ("zhou_100", lambda r: r["P1_adami"]["mean_vs_reference"], "Zhou 100: mean P1, lowered sensor", "tab:brown"),
                   ("mm_50", lambda r: r["front_vs_reference_max"], "Martin & Moyce a/dp = 50: front, worst point", "tab:green"),
                   ("standing_50", lambda r: r["period_vs_reference"], "standing wave depth/dp = 50: period", "tab:purple"),
@@ -327,42 +333,47 @@ def plot_time_step(a, results):
     panels = (("CFL", "cfl", "acoustic CFL number (symplectic, c0 = 10 sqrt(gH))"),
               ("sound speed", "sound_speed_factor", "c0 / sqrt(g H) (symplectic, CFL 0.6)"),
               ("RK4", "cfl", "acoustic CFL number (RK4, c0 = 10 sqrt(gH))"))
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    floor = 1e-3
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.4))
     for ax, (group, knob, xlabel) in zip(axes, panels):
         for case, get, label, color in quantities:
             runs = results["cases"].get(case, {})
-            default = runs.get("symplectic_cfl0.6_c10")
             sel = [r for r in runs.values() if r["group"] == group]
-            if group == "sound speed" and default:
-                sel.append(default)  # the default sound speed is a point of this panel too
+            if group == "sound speed" and sel:
+                sel.append(runs["symplectic_cfl0.6_c10"])  # the default sound speed, a point of this panel
             sel = sorted([r for r in sel if r["status"] == "ok"
                           and f"{r['integrator']}_cfl{r['cfl']}_c{r['sound_speed_factor']}" != r["reference"]],
                          key=lambda r: r[knob])
-            if sel:
-                ax.plot([r[knob] for r in sel], [max(100 * abs(get(r)), 1e-3) for r in sel], "o-", color=color,
-                        ms=4, lw=1, label=label)
+            if not sel:
+                continue
+            x = np.array([r[knob] for r in sel])
+            y = np.array([100 * abs(get(r)) for r in sel])
+            ax.plot(x, np.maximum(y, floor), "-", color=color, lw=1, label=label)
+            ax.plot(x[y >= floor], y[y >= floor], "o", color=color, ms=4)
+            ax.plot(x[y < floor], np.full((y < floor).sum(), floor), "o", mfc="none", color=color, ms=4)
         twin = ax.twinx()
         for case, style in (("zhou_50", "--"), ("standing_50", ":")):
             runs = results["cases"][case]
             base = runs["symplectic_cfl0.6_c10"]
-            base_count = base["force_evaluations"]  # the same simulated time in every run of a case
             sel = [r for r in runs.values() if r["group"] == group and r["status"] == "ok"]
             if group == "sound speed":
                 sel.append(base)
             sel = sorted(sel, key=lambda r: r[knob])
-            twin.plot([r[knob] for r in sel], [r["force_evaluations"] / base_count for r in sel], style, color="k",
-                      lw=0.9, label=f"cost, {case.replace('_', ' ')} (right axis)")
-        twin.set_ylim(0, 4.2)
-        twin.set_ylabel("force evaluations / those of the default")
-        twin.legend(fontsize=6, loc="lower right")
+            # the same simulated time in every run of a case: the ratio of the counts
+            twin.plot([r[knob] for r in sel], [r["force_evaluations"] / base["force_evaluations"] for r in sel], style,
+                      color="k", lw=0.9, label=f"force evaluations, {case.replace('_', ' ')} (right axis)")
+        twin.set_ylim(0, 4.5)
+        twin.set_ylabel("force evaluations / those of the default run")
+        twin.legend(fontsize=6, loc="upper right")
         ax.set_yscale("log")
-        ax.set_ylim(1e-3, 100)
+        ax.set_ylim(floor * 0.7, 300)
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("|difference| from the smallest step [%]")
+        ax.set_ylabel("|difference| from symplectic CFL 0.3, c0 = 10 sqrt(gH) [%]\n(resonant sloshing: CFL 0.6)", fontsize=8)
         ax.set_title(f"by {group}", fontsize=9)
         ax.grid(alpha=0.3, which="both")
-    axes[0].legend(fontsize=6, loc="upper left")
-    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="lower center", ncol=5)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     fig.savefig(os.path.join(a.out, "time_step.png"), dpi=120)
     plt.close(fig)
 

@@ -11,8 +11,9 @@ by hand from them).
 
 usage: validate_dambreak.py [--build build] [--work docs/validation/work] [--out docs/validation/dambreak]
                             [--quick] [--ensemble N] [--set ENTRY=VALUE]...
-  --set: a case entry added to every run (e.g. "SPH/Time stepping/CFL=0.9"); give such a run its
-      own --work and --out, so that the committed report's figures are not overwritten.
+  --set: a case entry added to every run (e.g. "SPH/Time stepping/CFL=0.9"), after the run's own
+      (so it overrides them: do not set an entry that the script varies, such as the ensemble's
+      sound speed or the WCSPH run's Delta); it needs a --work and an --out of its own.
   --quick: coarser runs (a/dp = 25/50, H/dp = 25/50) to try the pipeline in a few minutes.
   --ensemble N: also run the Zhou dam break N more times at each resolution with c0 changed by
       k parts in 1e9 (k = 1..N), far below anything physical, and report how many runs lived
@@ -236,6 +237,9 @@ def main():
     ap.add_argument("--set", action="append", default=[], metavar="ENTRY=VALUE",
                     help="a case entry for every run")
     a = ap.parse_args()
+    if a.set and (os.path.abspath(a.out) == os.path.join(ROOT, "docs", "validation", "dambreak")
+                  or os.path.abspath(a.work) == os.path.join(ROOT, "docs", "validation", "work")):
+        sys.exit("validate_dambreak.py: --set needs a --work and an --out of its own (not the defaults)")
     EXTRA_SETS.extend(a.set)
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)
@@ -424,6 +428,8 @@ def main():
     fig.savefig(os.path.join(a.out, "zhou_pressure_noise.png"), dpi=120)
     plt.close(fig)
 
+    if EXTRA_SETS:
+        results["extra_sets"] = EXTRA_SETS
     with open(os.path.join(a.out, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
     print(json.dumps(results, indent=2)[:4000])

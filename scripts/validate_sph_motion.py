@@ -10,8 +10,10 @@ docs/validation/sph_<case>/.
 usage: validate_sph_motion.py [--build build] [--threads 1] [--only standing_wave,sloshing_linear,...]
                               [--analyse-only] [--set ENTRY=VALUE]... [--work DIR] [--reports DIR]
 --set adds a case entry to every SPH run (not to the FNPT runs they are compared with), e.g.
---set "SPH/Time stepping/CFL=0.9"; give it a --work of its own (finished runs there are reused)
-and a --reports folder, so that the committed reports are not overwritten.
+--set "SPH/Time stepping/CFL=0.9", after the run's own entries (so it overrides them: do not set
+an entry that a run varies, such as SPHERIC 10's sound speed). It needs a --work of its own
+(finished runs there are reused, whatever they were run with: one folder per setting) and a
+--reports folder, so that the committed reports are not overwritten.
 References (all independent of this code):
   standing   linear standing wave: omega^2 = g k tanh(k d); viscous decay of the kinetic energy
              exp(-4 nu k^2 t), nu = alpha c0 h / 8 (seed eq. 5.11; Monaghan 2005)
@@ -176,6 +178,8 @@ def local_maxima(t, y):
 
 def write_report(case, title, intro, rows, notes, results):
     d = report_dir(case)
+    if EXTRA_SETS:
+        results = dict(results, extra_sets=EXTRA_SETS)
     with open(os.path.join(d, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
     with open(os.path.join(d, "README.md"), "w") as f:
@@ -518,7 +522,12 @@ def spheric10(build, threads):
                                 lambda pk: {"t": pk["t"], "sensor": probe_reading(pk, "sensor", "membrane")})
     # what the membrane reading does to the Zhou dam break's impact (validate_dambreak.py's results)
     try:
-        with open(os.path.join(ROOT, "docs", "validation", "dambreak", "results.json")) as f:
+        # the dam-break report of the same settings: REPORTS/dambreak (validate_dambreak.py --out)
+        # where it is there, else the committed one
+        zhou_results = os.path.join(REPORTS, "dambreak", "results.json")
+        if not os.path.exists(zhou_results):
+            zhou_results = os.path.join(ROOT, "docs", "validation", "dambreak", "results.json")
+        with open(zhou_results) as f:
             ze = json.load(f)["zhou_ensemble"]
         zhou_membrane_late = "late: " + " and ".join(
             f"within 5 % in {ze[n]['P1_membrane']['impact_within_5_percent']} of {ze[n]['of']} runs at H/dp = {n} "
@@ -865,6 +874,10 @@ def main():
     ap.add_argument("--work", default=WORK, help="folder of the runs")
     ap.add_argument("--reports", default=REPORTS, help="folder of the reports (sph_<case>/ in it)")
     a = ap.parse_args()
+    if a.set and (os.path.abspath(a.work) == os.path.abspath(WORK) or os.path.abspath(a.reports) == os.path.abspath(REPORTS)):
+        # the finished runs of the default folder would be reused as if they had the setting, and
+        # the committed reports overwritten
+        sys.exit("validate_sph_motion.py: --set needs a --work and a --reports of its own (not the defaults)")
     WORK, REPORTS, EXTRA_SETS = os.path.abspath(a.work), os.path.abspath(a.reports), list(a.set)
     if a.costs:
         print(costs_table())
