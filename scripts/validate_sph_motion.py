@@ -527,6 +527,7 @@ def spheric10(build, threads):
         zhou_results = os.path.join(REPORTS, "dambreak", "results.json")
         if not os.path.exists(zhou_results):
             zhou_results = os.path.join(ROOT, "docs", "validation", "dambreak", "results.json")
+        zhou_dir = os.path.relpath(os.path.dirname(zhou_results), ROOT)
         with open(zhou_results) as f:
             ze = json.load(f)["zhou_ensemble"]
         zhou_membrane_late = "late: " + " and ".join(
@@ -534,6 +535,7 @@ def spheric10(build, threads):
             f"(the default reading: {ze[n]['P1_impact_within_5_percent']})" for n in ("50", "100"))
     except (OSError, KeyError, TypeError, ValueError):
         zhou_membrane_late = "late (scripts/validate_dambreak.py --ensemble 8 gives the numbers)"
+        zhou_dir = os.path.join("docs", "validation", "dambreak")
     # How wet the sensor is at each of the runs' impact peaks (the 5 ms window's mean of sensor_wet)
     wet_at_peaks = []
     for name in main_runs:
@@ -596,7 +598,7 @@ def spheric10(build, threads):
                  f"30 %, but {sum(1 for e in membrane['all_times'] if abs(e) >= 0.05)} of its {len(membrane['all_times'])} "
                  "impact times are more than 5 % off: in those runs a later reading of water that covers the sensor "
                  "is larger than the impact's, whose jet covers it only in part. On the Zhou dam break the same "
-                 f"reading puts the sensor-centre impact {zhou_membrane_late} (docs/validation/dambreak). So the "
+                 f"reading puts the sensor-centre impact {zhou_membrane_late} ({zhou_dir}). So the "
                  "verdict on the 30 % turns on how a probe reads a support the water fills in part, and no one "
                  "reading meets every pressure criterion of the two cases: the issue's probe (the default) meets "
                  f"the impact times in most runs ({times_ok} of {len(main['all_times'])} here), not the magnitudes. "
