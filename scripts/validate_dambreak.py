@@ -239,7 +239,8 @@ def main():
     a = ap.parse_args()
     if a.set and (os.path.abspath(a.out) == os.path.join(ROOT, "docs", "validation", "dambreak")
                   or os.path.abspath(a.work) == os.path.join(ROOT, "docs", "validation", "work")):
-        sys.exit("validate_dambreak.py: --set needs a --work and an --out of its own (not the defaults)")
+        print("validate_dambreak.py: --set needs a --work and an --out of its own (not the defaults)", file=sys.stderr)
+        sys.exit(2)
     EXTRA_SETS.extend(a.set)
     os.makedirs(a.work, exist_ok=True)
     os.makedirs(a.out, exist_ok=True)

@@ -879,7 +879,8 @@ def main():
     if a.set and (os.path.abspath(a.work) == os.path.abspath(WORK) or os.path.abspath(a.reports) == os.path.abspath(REPORTS)):
         # the finished runs of the default folder would be reused as if they had the setting, and
         # the committed reports overwritten
-        sys.exit("validate_sph_motion.py: --set needs a --work and a --reports of its own (not the defaults)")
+        print("validate_sph_motion.py: --set needs a --work and a --reports of its own (not the defaults)", file=sys.stderr)
+        sys.exit(2)
     WORK, REPORTS, EXTRA_SETS = os.path.abspath(a.work), os.path.abspath(a.reports), list(a.set)
     if a.costs:
         print(costs_table())

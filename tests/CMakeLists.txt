@@ -117,6 +117,13 @@ add_test(NAME cli.ensemble_script
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ensemble.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/../scripts
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/good)
 set_tests_properties(cli.ensemble_script PROPERTIES LABELS "cli")
+# The validation scripts' --set guard, --analyse-only without runs, and the time-step figure
+# redrawn from its committed JSON (nothing is run; without the guard the script would start the
+# whole validation, hence the short timeout).
+add_test(NAME cli.validation_scripts
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/validation_scripts.sh ${CMAKE_CURRENT_SOURCE_DIR}/../scripts
+                 ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set_tests_properties(cli.validation_scripts PROPERTIES LABELS "cli" TIMEOUT 60)
 # The same for FNPT runs: moving paddle, ABM4, the breaking monitor, two MPI ranks, SIGTERM. On two
 # deal.II threads, a user's default on this machine (the test has both cores to itself).
 add_test(NAME cli.fnpt_checkpoint_resume
