@@ -17,7 +17,7 @@ on the Zhou dam break (H/dp = 50 and, for the CFL, 100), the Martin & Moyce colu
 the first-mode standing wave (depth/dp = 50: period against linear theory, kinetic-energy decay
 against seed eq. 5.11) and the resonant sloshing (CFL 0.6 ... 1.2: the wall elevation against the
 FNPT tank); each against its reference and against the run with the smallest step; writes
-time_step.png and time_step_results.json (about 15 minutes).
+time_step.png and time_step_results.json (about 12 minutes).
 
 With --fnpt, the FNPT flume instead (cases/fnpt_flume_regular.prm made 12 wavelengths long plus a
 two-wavelength damping zone, stroke 0.01 m so that linear theory holds): the first-harmonic wave
@@ -186,6 +186,7 @@ TIME_STEP_SUBSETS = {"zhou_100": [("CFL", "symplectic", c, 10) for c in (0.3, 0.
                      "standing_50": ([("CFL", "symplectic", c, 10) for c in (0.3, 0.6, 0.9, 1.2)]
                                      + [("sound speed", "symplectic", 0.6, f) for f in (5, 7, 20)]
                                      + [("RK4", "rk4", c, 10) for c in (1.2, 2.4)])}
+
 
 def reference_key(runs):
     """The run each case's others are compared with: the smallest symplectic CFL at the default
