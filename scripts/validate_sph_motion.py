@@ -606,8 +606,13 @@ def spheric10(build, threads):
                  + ("no step capped" if max(doubled["capped"]) == 0 else f"at most {max(doubled['capped'])} steps capped per run")
                  + f") {len(dv)} runs give "
                  f"{100 * (dv.min() / me - 1):+.0f} to {100 * (dv.max() / me - 1):+.0f} % (mean "
-                 f"{100 * (dm / me - 1):+.0f} %): the excess over the experiment does not come from the "
-                 "numerical sound speed, and its central value holds. A floor for all "
+                 f"{100 * (dm / me - 1):+.0f} %): "
+                 + ("the excess over the experiment does not come from the numerical sound speed, and its "
+                    "central value holds. " if dm <= 1.25 * main["mean"] else
+                    f"higher than the {len(vals)} runs at c0 (mean {100 * (main['mean'] / me - 1):+.0f} %), "
+                    "driven by the largest of them; so few runs do not settle whether the numerical sound "
+                    "speed sets the excess. ")
+                 + "A floor for all "
                  "splash with lambda < 0.1 gave +961 %, so only collapsing splash (lambda < 0.001) is "
                  "floored (docs/theory.md, Splash). Single-phase weakly compressible SPH "
                  "has no air cushion and its impact rings acoustically at c0 = 22.3 m/s (negative spikes to "
