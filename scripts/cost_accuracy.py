@@ -188,11 +188,16 @@ TIME_STEP_SUBSETS = {"zhou_100": [("CFL", "symplectic", c, 10) for c in (0.3, 0.
                                      + [("RK4", "rk4", c, 10) for c in (1.2, 2.4)])}
 
 
+def variant_key(integrator, cfl, factor):
+    """The name of a time-step variant's run (and its key in time_step_results.json)."""
+    return f"{integrator}_cfl{cfl}_c{factor}"
+
+
 def reference_key(runs):
     """The run each case's others are compared with: the smallest symplectic CFL at the default
     sound speed (0.3; 0.6 for the resonant sloshing, whose independent reference is the FNPT tank)."""
     cfl = min(r["cfl"] for r in runs.values() if r["group"] == "CFL")
-    return f"symplectic_cfl{cfl}_c10"
+    return variant_key("symplectic", cfl, 10)
 
 
 def time_step_study(a):
@@ -250,7 +255,7 @@ def time_step_study(a):
         runs = {}
         for v in TIME_STEP_SUBSETS.get(case, TIME_STEP_VARIANTS):
             group, integrator, cfl, factor = v
-            key = f"{integrator}_cfl{cfl}_c{factor}"
+            key = variant_key(integrator, cfl, factor)
             out = os.path.join(a.work, f"dt_{case}_{key}")
             info = run(a.build, case_file, out,
                        sets + ["Time/Snapshot interval=0", f"SPH/Time stepping/Integrator={integrator}",
@@ -343,7 +348,7 @@ def plot_time_step(a, results):
             if group == "sound speed" and sel:
                 sel.append(runs["symplectic_cfl0.6_c10"])  # the default sound speed, a point of this panel
             sel = sorted([r for r in sel if r["status"] == "ok"
-                          and f"{r['integrator']}_cfl{r['cfl']}_c{r['sound_speed_factor']}" != r["reference"]],
+                          and variant_key(r["integrator"], r["cfl"], r["sound_speed_factor"]) != r["reference"]],
                          key=lambda r: r[knob])
             if not sel:
                 continue
