@@ -9,6 +9,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <limits>
+#include <regex>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -398,6 +402,77 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
   return raw;
 }
 
+/// Where s stops being UTF-8 text (RFC 3629: no overlong forms, surrogates or code points above
+/// U+10FFFF), or npos if all of it is. deal.II reads bytes; the JSON of run.json needs UTF-8.
+std::size_t first_non_utf8(const std::string &s)
+{
+  const auto *u = reinterpret_cast<const unsigned char *>(s.data());
+  for (std::size_t i = 0, n = s.size(); i < n;)
+    {
+      const unsigned c = u[i];
+      std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+      if (len == 0 || i + len > n) return i;
+      unsigned cp = len == 1 ? c : c & (0xFF >> (len + 1));
+      for (std::size_t k = 1; k < len; ++k)
+        {
+          if ((u[i + k] & 0xC0) != 0x80) return i;
+          cp = (cp << 6) | (u[i + k] & 0x3F);
+        }
+      const unsigned smallest[5] = {0, 0, 0x80, 0x800, 0x10000};
+      if (cp < smallest[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+      i += len;
+    }
+  return std::string::npos;
+}
+
+/// Refuses a case file whose text outside comments is not UTF-8 (a Latin-1 'ä' in a description),
+/// or that starts with a byte-order mark, naming the line: deal.II would take the bytes as they
+/// are and the run could not write its run.json.
+void check_utf8_text(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (std::size_t lineno = 1; std::getline(in, line); ++lineno)
+    {
+      if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+        throw InputError("case file '" + path + "', line 1: starts with a UTF-8 byte-order mark; allowed: "
+                         "plain UTF-8 text without it (save the file without a BOM)");
+      const std::string text = line.substr(0, line.find('#'));
+      const auto bad = first_non_utf8(text);
+      if (bad != std::string::npos)
+        {
+          char byte[8];
+          std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
+          throw InputError("case file '" + path + "', line " + std::to_string(lineno) + ": byte " + byte +
+                           " at column " + std::to_string(bad + 1) + " (after '" + internal::trim(text.substr(0, bad)) +
+                           "') is not UTF-8 text; allowed: UTF-8 (save the file as UTF-8, e.g. iconv -f latin1 -t utf-8)");
+        }
+    }
+}
+
+/// Refuses a number in a Double entry (or in a list of them) that strtod cannot hold: deal.II's
+/// pattern accepts 1e-320, but reading it fails (a subnormal), and the failure would name no entry.
+void check_number_range(const std::string &path, const nlohmann::ordered_json &tree)
+{
+  std::vector<std::pair<std::string, nlohmann::ordered_json>> entries;
+  collect_entries(tree, "", entries);
+  static const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+  for (const auto &[entry, e] : entries)
+    {
+      if (e.value("pattern_description", "").find("[Double") == std::string::npos) continue;
+      const std::string value = e.value("value", "");
+      for (std::sregex_iterator it(value.begin(), value.end(), number), end; it != end; ++it)
+        {
+          const std::string tok = it->str();
+          errno = 0;
+          const double v = std::strtod(tok.c_str(), nullptr);
+          if (errno == ERANGE || (v != 0 && std::fabs(v) < std::numeric_limits<double>::min()))
+            internal::refuse(path, entry, "is '" + value + "': " + tok + " is beyond the range of a double",
+                             "0, or magnitudes from 2.3e-308 to 1.7e308");
+        }
+    }
+}
+
 } // namespace
 
 Override parse_override(const std::string &text)
@@ -436,6 +511,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     std::ifstream probe(path);
     if (!probe) throw InputError("case file '" + path + "' cannot be read");
   }
+  check_utf8_text(path);
   CaseFile cf;
   Impl &d = *cf.impl_;
   d.path = path;
@@ -504,6 +580,8 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
           throw InputError("--set '" + o.path + "=" + o.value + "': no entry '" + o.path +
                            "' is declared for solver " + solver + did_you_mean(o.path, paths) +
                            " (`hyflume doc --solver " + solver + "` lists every entry)");
+        if (first_non_utf8(o.value) != std::string::npos)
+          throw InputError("--set '" + o.path + "=...': the value is not UTF-8 text; allowed: UTF-8");
         if (o.path == "Case/Solver" && o.value != solver)
           throw InputError("--set '" + o.path + "=" + o.value + "': the solver is read from the case file '" + path +
                            "' (" + solver + " there), before the entries it declares; write a case file for the " +
@@ -525,6 +603,12 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
       }
   }
 
+  {
+    std::ostringstream js;
+    prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
+    check_number_range(path, nlohmann::ordered_json::parse(js.str()));
+  }
+
   RunSettings &s = d.settings;
   s.solver = solver;
   prm.enter_subsection("Case");
@@ -544,10 +628,19 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
 
   using internal::refuse;
   using internal::str;
-  if (!(s.end_time > 0))
-    refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration");
+  // The runs compare times to 1e-12 s, and step their output times by summing the intervals: a
+  // shorter run, or an interval too small to move the sum, would never end.
+  if (!(s.end_time >= 1e-9))
+    refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration of at least 1e-9 s");
   if (!(s.probe_interval > 0))
     refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
+  const std::pair<const char *, double> intervals[3] = {{"Time/Probe interval", s.probe_interval},
+                                                        {"Time/Snapshot interval", s.snapshot_interval},
+                                                        {"Time/Checkpoint interval", s.checkpoint_interval}};
+  for (const auto &[entry, interval] : intervals)
+    if (interval > 0 && interval < 1e-9 * s.end_time)
+      refuse(path, entry, "is " + str(interval) + " s, more than 1e9 outputs over the " + str(s.end_time) + " s run",
+             "0 (none; not for the probes) or at least End time x 1e-9 = " + str(1e-9 * s.end_time) + " s");
   if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
     refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 

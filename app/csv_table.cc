@@ -2,6 +2,7 @@
 
 #include <csv.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -82,6 +83,10 @@ CsvTable read_csv_table(const std::string &path)
           if (!numeric(row[c], v))
             throw std::runtime_error("'" + path + "', line " + std::to_string(line_of_row[k]) +
                                      ": '" + row[c] + "' is not a number");
+          // strtod reads "nan" and "inf": a motion through them would fill the run with NaN.
+          if (!std::isfinite(v))
+            throw std::runtime_error("'" + path + "', line " + std::to_string(line_of_row[k]) + ": '" + row[c] +
+                                     "' is not a finite number");
           t.columns[c].push_back(v);
         }
     }

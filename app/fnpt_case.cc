@@ -326,6 +326,8 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   // --- geometry ---------------------------------------------------------------------------
   const double L = c.length;
   if (!(L > 0)) refuse(file, "Geometry/Length", "is " + str(L) + " m", "a positive length");
+  // Waves need gravity: the dispersion relation and the wavemaker theory divide by it.
+  if (!(c.gravity > 0)) refuse(file, "Physics/Gravity", "is " + str(c.gravity) + " m/s^2", "a positive gravity");
   if (c.bathymetry.empty() && !(c.depth > 0))
     refuse(file, "Geometry/Still water depth", "is " + str(c.depth) + " m", "a positive depth");
   for (std::size_t k = 0; k < c.bathymetry.size(); ++k)

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -240,6 +241,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                 "written again when this part ends or is interrupted");
     }
 
+  std::string initial_output_failure;
   // Per-step record of the conserved quantities and the monitor (mass and energy every step).
   const std::string steps_path = (std::filesystem::path(dir) / "steps.csv").string();
   if (continue_files) RunOutput::keep_rows_until(steps_path, t_start);
@@ -252,6 +254,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
               << ',' << m.crest_speed << ','
               << std::max(m.sawtooth_eta, m.sawtooth_phi) << ',' << m.min_jacobian << '\n';
     steps_csv.flush();
+    if (!steps_csv) throw OutputError("cannot write '" + steps_path + "' (is the disk full?)");
   };
 
   fnpt::MonitorReport report;
@@ -270,10 +273,17 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       report = monitor_step(monitor, *tank);
       volume0 = tank->volume();
       energy0 = tank->energy().total();
-      out.open_probes(probe_names(cfg));
-      out.write_probes(0.0, probe_values(*tank, report));
-      write_step(report);
-      if (rs.snapshot_interval > 0) fields.write(*tank);
+      try
+        {
+          out.open_probes(probe_names(cfg));
+          out.write_probes(0.0, probe_values(*tank, report));
+          write_step(report);
+          if (rs.snapshot_interval > 0) write_output("a field snapshot", [&] { fields.write(*tank); });
+        }
+      catch (const OutputError &e)
+        {
+          initial_output_failure = e.what(); // the loop stops before its first step, on every rank
+        }
     }
   const double still_volume = tank->still_water_volume();
   // probes.csv and steps.csv first: their rows up to the checkpoint are on disk before it is. Rank
@@ -316,14 +326,36 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   int code = 0;
   nlohmann::json breaking = nullptr;
   std::optional<StopSignals> signals(std::in_place);
+  // A write that fails (OutputError) is noted and stops the run after the step, on every rank.
+  constexpr int output_failure_flag = 1 << 16; // above any signal number
+  int output_failed = initial_output_failure.empty() ? 0 : 1;
+  std::string output_message = initial_output_failure;
+  auto stop_for_output_failure = [&] {
+    status = "failed";
+    message = "output failure: " + (output_failed ? output_message : std::string("on another MPI rank"));
+    code = 4;
+    if (output_failed) std::cerr << "hyflume: " << message << std::endl; // run.json may not be writable either
+  };
+  auto guarded = [&](auto &&write) {
+    try
+      {
+        write();
+      }
+    catch (const OutputError &e)
+      {
+        if (!output_failed) output_message = e.what();
+        output_failed = 1;
+      }
+  };
   try
     {
-      while (tank->time() < rs.end_time - 1e-9 * tank->time_step())
+      if (fnpt::max_over_ranks(output_failed)) stop_for_output_failure(); // the first rows failed
+      while (code == 0 && tank->time() < rs.end_time - 1e-9 * tank->time_step())
         {
           tank->step();
           const double t = tank->time();
           report = monitor_step(monitor, *tank);
-          write_step(report);
+          guarded([&] { write_step(report); });
           max_volume_drift = std::max(max_volume_drift, std::abs(tank->volume() - volume0));
           max_crest_ratio = std::max(max_crest_ratio, report.crest_ratio);
           max_slope = std::max(max_slope, report.max_slope);
@@ -337,12 +369,12 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           const bool stop = report.status == fnpt::MonitorStatus::breaking && cfg.monitor.stop_on_breaking;
           if (t >= next_probe - eps || stop)
             {
-              out.write_probes(t, probe_values(*tank, report));
+              guarded([&] { out.write_probes(t, probe_values(*tank, report)); });
               advance_past(next_probe, rs.probe_interval, t, eps);
             }
           if (rs.snapshot_interval > 0 && (t >= next_snap - eps || stop))
             {
-              fields.write(*tank);
+              guarded([&] { write_output("a field snapshot", [&] { fields.write(*tank); }); });
               advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
           if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps && !stop)
@@ -364,8 +396,15 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
               code = 3;
               break;
             }
-          // Under mpirun the signal reaches the ranks at different steps: all stop after the same.
-          if (const int sig = fnpt::max_over_ranks(signals->caught()))
+          // Under mpirun the signal reaches the ranks at different steps, and a rank may fail to
+          // write its files alone: all stop after the same step.
+          const int state = fnpt::max_over_ranks(signals->caught() + output_failure_flag * output_failed);
+          if (state >= output_failure_flag)
+            {
+              stop_for_output_failure();
+              break;
+            }
+          if (const int sig = state)
             {
               status = "interrupted";
               message = StopSignals::message(sig, t);
@@ -381,13 +420,15 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       run["failure"] = {{"time", e.time}, {"step", e.step}, {"x", e.x}};
       code = 3;
     }
+
   signals.reset();
   progress.finish(tank->time(), tank->steps());
   // The end, or the interrupt, is a checkpoint too (not a failure or a breaking stop: the last
   // good one stays).
   // A resumed run brings the checkpoint up to its end even without an interval of its own, so that
   // the next --resume does not go back to the old one and drop this part's rows.
-  if ((rs.checkpoint_interval > 0 || resumed) && code != 3 && last_checkpoint != tank->time()) write_checkpoint_now();
+  if ((rs.checkpoint_interval > 0 || resumed) && code != 3 && code != 4 && last_checkpoint != tank->time())
+    write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto tm = tank->timings();
   const double sim = tank->time(), simulated = sim - t_start;

@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #ifndef HYFLUME_CASES_DIR
 #define HYFLUME_CASES_DIR "cases"
@@ -61,6 +62,18 @@ std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
   return o;
 }
 
+} // namespace
+
+namespace {
+/// Exit code 4 after a write failed. HDF5 (1.10) keeps a file whose close failed (a full disk)
+/// in its tables and crashes in its exit handler trying to flush it again, so the program ends
+/// here without the exit handlers; every file of the run is closed by then.
+[[noreturn]] void exit_after_output_failure()
+{
+  std::cout.flush();
+  std::cerr.flush();
+  std::quick_exit(4);
+}
 } // namespace
 
 int main(int argc, char **argv)
@@ -151,16 +164,31 @@ int main(int argc, char **argv)
       if (*ref)
         {
           std::unique_ptr<hyflume::waves::WaveField> f;
-          if (ref_field == "sloshing")
-            f = std::make_unique<hyflume::waves::LinearSloshingTank>(ref_a, ref_omega, ref_L, ref_d, ref_modes);
-          else if (ref_field == "standing")
-            f = std::make_unique<hyflume::waves::LinearStandingWave>(ref_a, ref_mode, ref_L, ref_d);
-          else if (ref_field == "airy")
-            f = std::make_unique<hyflume::waves::AiryWave>(ref_H, ref_T, ref_d);
-          else if (ref_field == "stokes2")
-            f = std::make_unique<hyflume::waves::StokesSecondOrderWave>(ref_H, ref_T, ref_d);
-          else
-            f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
+          if (!(ref_tend >= 0) || !(ref_tend / ref_dt <= 1e8))
+            {
+              std::ostringstream msg;
+              msg << "hyflume reference: --t-end " << ref_tend << " with --dt " << ref_dt
+                  << "; allowed: 0 <= t-end, at most 1e8 rows (t-end / dt)";
+              throw InputError(msg.str());
+            }
+          try
+            {
+              if (ref_field == "sloshing")
+                f = std::make_unique<hyflume::waves::LinearSloshingTank>(ref_a, ref_omega, ref_L, ref_d, ref_modes);
+              else if (ref_field == "standing")
+                f = std::make_unique<hyflume::waves::LinearStandingWave>(ref_a, ref_mode, ref_L, ref_d);
+              else if (ref_field == "airy")
+                f = std::make_unique<hyflume::waves::AiryWave>(ref_H, ref_T, ref_d);
+              else if (ref_field == "stokes2")
+                f = std::make_unique<hyflume::waves::StokesSecondOrderWave>(ref_H, ref_T, ref_d);
+              else
+                f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
+            }
+          catch (const std::invalid_argument &e)
+            {
+              // The wave theories check their own parameters (positive lengths, a mode >= 1, ...).
+              throw InputError("hyflume reference " + ref_field + ": " + e.what());
+            }
           std::cout << "t,eta,u,w,p\n";
           std::cout.precision(10);
           const long n = static_cast<long>(std::floor(ref_tend / ref_dt + 1e-9));
@@ -194,6 +222,7 @@ int main(int argc, char **argv)
       // The runner has logged the reason (a numerical failure, or breaking detected by the FNPT
       // tank); run.json holds it in "message".
       if (code == 3) std::cerr << "hyflume: the run stopped early (see the message in run.json)\n";
+      if (code == 4) exit_after_output_failure();
       return code;
     }
   catch (const InputError &e)
@@ -215,6 +244,24 @@ int main(int argc, char **argv)
             }
         }
       std::cerr << "hyflume: error: " << msg << std::endl;
+      return 2;
+    }
+  catch (const OutputError &e)
+    {
+      // The run could not write its output (run.json keeps its last complete state).
+      std::cerr << "hyflume: error: output failure: " << e.what() << std::endl;
+      exit_after_output_failure();
+    }
+  catch (const std::bad_alloc &)
+    {
+      std::cerr << "hyflume: error: out of memory (a finer particle spacing or mesh than this machine holds?)"
+                << std::endl;
+      return 4;
+    }
+  catch (const std::filesystem::filesystem_error &e)
+    {
+      // Typically a path the user may not read or write, or a symbolic-link loop.
+      std::cerr << "hyflume: error: " << e.what() << std::endl;
       return 2;
     }
   catch (const std::exception &e)

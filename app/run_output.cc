@@ -2,12 +2,15 @@
 
 #include "app/case_file.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace hyflume::app {
@@ -15,6 +18,16 @@ namespace hyflume::app {
 namespace fs = std::filesystem;
 
 // program_version() is in the generated version.cc (app/version.cmake).
+
+namespace {
+/// The OutputError of a stream that failed to write `path`.
+OutputError write_failure(const fs::path &path)
+{
+  const int e = errno;
+  return OutputError("cannot write '" + path.string() + "'" +
+                     (e != 0 ? std::string(": ") + std::strerror(e) : std::string(" (is the disk full?)")));
+}
+} // namespace
 
 nlohmann::json run_record(const CaseFile &cf)
 {
@@ -72,9 +85,11 @@ std::string probes_header(const std::vector<std::string> &names)
 
 void RunOutput::open_probes(const std::vector<std::string> &names)
 {
+  errno = 0;
   probes_.open(fs::path(dir_) / "probes.csv");
+  if (!probes_.is_open()) throw write_failure(fs::path(dir_) / "probes.csv");
   probes_ << probes_header(names) << '\n';
-  probes_.flush();
+  flush_probes();
 }
 
 void RunOutput::check_csv_resumable(const std::string &file, const std::string &header, const char *what)
@@ -122,6 +137,15 @@ void RunOutput::continue_probes(const std::vector<std::string> &names, double t)
   if (!probes_) throw InputError("cannot append to '" + path.string() + "'");
 }
 
+
+void RunOutput::flush_probes()
+{
+  if (!probes_.is_open()) return;
+  errno = 0;
+  probes_.flush();
+  if (!probes_) throw write_failure(fs::path(dir_) / "probes.csv");
+}
+
 void RunOutput::write_probes(double t, const std::vector<double> &values)
 {
   // The row is formatted in a buffer with std::to_chars, which writes what the stream's
@@ -143,21 +167,48 @@ void RunOutput::write_probes(double t, const std::vector<double> &values)
   const auto now = std::chrono::steady_clock::now();
   if (now - probes_flushed_ >= std::chrono::seconds(1))
     {
-      probes_.flush();
+      flush_probes();
       probes_flushed_ = now;
     }
+  else if (!probes_)
+    throw write_failure(fs::path(dir_) / "probes.csv");
 }
 
 void RunOutput::write_run_json(const nlohmann::json &j)
 {
-  // run.json tells how far a run got: probes.csv holds every row up to then.
-  if (probes_.is_open()) probes_.flush();
+  // run.json tells how far a run got: probes.csv holds every row up to then. If probes.csv cannot
+  // be written, the run has failed: run.json says so (unless it already records a failure), and
+  // the error goes on to the caller once run.json is written.
+  std::optional<OutputError> probes_failure;
+  try
+    {
+      flush_probes();
+    }
+  catch (const OutputError &e)
+    {
+      probes_failure = e;
+    }
+  const bool failed_here = probes_failure && j.value("status", "") != "failed";
+  nlohmann::json record = j;
+  if (failed_here)
+    {
+      record["status"] = "failed";
+      record["message"] = std::string("output failure: ") + probes_failure->what();
+    }
   const fs::path target = fs::path(dir_) / "run.json", tmp = fs::path(dir_) / "run.json.tmp";
-  {
-    std::ofstream out(tmp);
-    out << std::setw(2) << j << '\n';
-  }
+  errno = 0;
+  std::ofstream out(tmp);
+  out << std::setw(2) << record << '\n';
+  out.close();
+  if (!out)
+    {
+      const OutputError e = write_failure(target);
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw e;
+    }
   fs::rename(tmp, target);
+  if (failed_here) throw *probes_failure;
 }
 
 } // namespace hyflume::app

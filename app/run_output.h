@@ -7,10 +7,39 @@
 
 #include <chrono>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hyflume::app {
+
+/// A run that cannot write its output (a full disk, a folder taken away). It stops the run with
+/// exit code 4; the files written until then stay as they were (run.json is replaced atomically,
+/// so it keeps its last complete state).
+class OutputError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Calls write(), which writes `file` (a snapshot, an index): any failure it throws becomes an
+/// OutputError that names the file.
+template <class Write>
+void write_output(const std::string &file, Write &&write)
+{
+  try
+    {
+      write();
+    }
+  catch (const OutputError &)
+    {
+      throw;
+    }
+  catch (const std::exception &e)
+    {
+      throw OutputError("cannot write " + file + ": " + e.what());
+    }
+}
 
 class RunOutput
 {
@@ -39,13 +68,14 @@ public:
   /// Of a CSV file whose first column is t (probes.csv, the FNPT steps.csv): keeps the header and
   /// the rows up to t, drops the later ones (a resumed run's files continue from its checkpoint).
   static void keep_rows_until(const std::string &path, double t);
-  /// Writes the rows so far to the file (before a checkpoint).
-  void flush_probes() { if (probes_.is_open()) probes_.flush(); }
+  /// Writes the rows so far to the file (before a checkpoint). Throws OutputError if it cannot.
+  void flush_probes();
   /// Appends a row; flushed by the next row written a second or more after the last flush, by
   /// flush_probes(), and by write_run_json().
   void write_probes(double t, const std::vector<double> &values);
 
-  /// Writes run.json atomically (temporary file + rename).
+  /// Writes run.json atomically (temporary file + rename); throws OutputError, with the old
+  /// run.json left in place, if it cannot.
   void write_run_json(const nlohmann::json &j);
 
 private:

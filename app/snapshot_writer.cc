@@ -22,11 +22,44 @@ void write_dataset(hid_t file, const char *name, hid_t mem_type, const void *dat
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols > 1 ? 2 : 1, dims, nullptr);
   const hid_t set = H5Dcreate2(file, name, mem_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (set < 0) throw std::runtime_error(std::string("HDF5: cannot create dataset ") + name);
-  H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Dclose(set);
+  const bool written = set >= 0 && H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (set >= 0) H5Dclose(set);
   H5Sclose(space);
+  if (!written) throw std::runtime_error(std::string("HDF5 cannot write the dataset ") + name);
 }
+
+/// An HDF5 file open for writing, closed however the writing ends: a file left open when an
+/// error leaves write() (a full disk) is flushed again by the library at exit, which crashed.
+class Hdf5File
+{
+public:
+  explicit Hdf5File(const fs::path &path) : path_(path), id_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT))
+  {
+    if (id_ < 0) throw std::runtime_error("HDF5 cannot create " + path.string());
+  }
+  Hdf5File(const Hdf5File &) = delete;
+  Hdf5File &operator=(const Hdf5File &) = delete;
+  ~Hdf5File()
+  {
+    if (id_ >= 0)
+      {
+        const QuietHdf5Errors quiet;
+        H5Fclose(id_);
+      }
+  }
+  hid_t id() const { return id_; }
+  /// Closes the file, throwing if its last data cannot be written.
+  void close()
+  {
+    const herr_t e = H5Fclose(id_);
+    id_ = -1;
+    if (e < 0) throw std::runtime_error("HDF5 cannot finish " + path_.string());
+  }
+
+private:
+  fs::path path_;
+  hid_t id_;
+};
 } // namespace
 
 void SnapshotWriter::write(const ParticleSnapshot &s)
@@ -35,8 +68,9 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   std::snprintf(name, sizeof name, "particles_%06zu.h5", entries_.size());
   const fs::path path = fs::path(dir_) / "snapshots" / name;
   const std::size_t n = s.x.size();
-  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("HDF5: cannot create " + path.string());
+  const QuietHdf5Errors quiet; // a failure is reported by the exception, not by HDF5's dump
+  Hdf5File h5(path);
+  const hid_t file = h5.id();
   std::vector<double> pos(2 * n), vel(3 * n);
   for (std::size_t i = 0; i < n; ++i)
     {
@@ -55,10 +89,11 @@ void SnapshotWriter::write(const ParticleSnapshot &s)
   const hsize_t one = 1;
   const hid_t aspace = H5Screate_simple(1, &one, nullptr);
   const hid_t attr = H5Acreate2(file, "time", H5T_NATIVE_DOUBLE, aspace, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &s.time);
-  H5Aclose(attr);
+  const bool written = attr >= 0 && H5Awrite(attr, H5T_NATIVE_DOUBLE, &s.time) >= 0;
+  if (attr >= 0) H5Aclose(attr);
   H5Sclose(aspace);
-  H5Fclose(file);
+  if (!written) throw std::runtime_error("HDF5 cannot write the time of " + path.string());
+  h5.close();
   entries_.push_back({s.time, std::string("snapshots/") + name, n});
   write_index();
 }
@@ -180,7 +215,11 @@ void SnapshotWriter::write_index() const
     }
   const fs::path target = fs::path(dir_) / "particles.xdmf", tmp = fs::path(dir_) / "particles.xdmf.tmp";
   if (!doc.save_file(tmp.c_str(), "  "))
-    throw std::runtime_error("cannot write " + tmp.string());
+    {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string() + " (is the disk full?)");
+    }
   fs::rename(tmp, target);
 }
 

@@ -7,6 +7,8 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
@@ -149,7 +151,7 @@ void declare_sph_parameters(ParameterHandler &prm)
   declare(prm, "Run-up", "",
           Patterns::Map(Patterns::Anything(), Patterns::Double(), 0, maxi, ";", ":"), "m",
           "Run-up gauges 'name: x' separated by ';': the highest fluid particle within 2 dp of x, e.g. at a "
-          "wall (z [m]).");
+          "wall (z [m]; nan when no fluid is within 2 dp of x).");
   declare(prm, "Forces", "",
           Patterns::Map(Patterns::Anything(), Patterns::List(Patterns::Double(), 4, 4, ","), 0, maxi, ";", ":"),
           "m", "Wall forces 'name: x0, z0, x1, z1' separated by ';': the pressure integrated over the wall "
@@ -304,6 +306,11 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   c.dt_max = prm.get_double("Maximum time step");
   prm.leave_subsection();
   prm.leave_subsection();
+  // A zero bound makes the step zero and the run would never advance.
+  if (!(c.dt_max > 0))
+    refuse(file, "SPH/Time stepping/Maximum time step", "is " + str(c.dt_max) + " s", "a positive time step");
+  if (!(c.cfl_force > 0))
+    refuse(file, "SPH/Time stepping/Force CFL", "is " + str(c.cfl_force), "a positive number (about 0.25)");
   // auto: Sun et al.'s full strength where the continuity equation follows the shifts, 1/4
   // where it does not (the stop-14 default; docs/theory.md, "Particle shifting").
   if (strength == "auto")
@@ -327,12 +334,17 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     if (p.name.empty() || p.name.find_first_of(",\"' \t") != std::string::npos)
       refuse(file, "Probes/" + entry, "has a probe named '" + p.name + "'",
              "names without spaces, commas or quotes");
-    if (!names.insert(p.name).second)
-      refuse(file, "Probes/" + entry, "repeats the column name '" + p.name + "'",
-             "unique probe names other than t, mass and the energy columns");
-    if (p.type == sph::ProbeType::pressure && c.probe_write_wetted && !names.insert(p.name + "_wet").second)
-      refuse(file, "Probes/" + entry, "has a probe whose wetted-fraction column '" + p.name + "_wet' repeats a column name",
-             "unique probe names (with Write wetted fraction, NAME_wet is taken for each pressure probe NAME)");
+    // The probe's name and the columns it writes (Simulation::probe_names) must all be new.
+    std::vector<std::string> columns{p.name};
+    if (p.type == sph::ProbeType::force) columns = {p.name, p.name + "_Fx", p.name + "_Fz"};
+    if (p.type == sph::ProbeType::pressure && c.probe_write_wetted) columns.push_back(p.name + "_wet");
+    for (const std::string &column : columns)
+      if (!names.insert(column).second)
+        refuse(file, "Probes/" + entry,
+               column == p.name ? "repeats the column name '" + p.name + "'"
+                                : "has a probe '" + p.name + "' whose column '" + column + "' repeats a column name",
+               "unique probe names other than t, mass and the energy columns (a force NAME writes NAME_Fx and "
+               "NAME_Fz; with Write wetted fraction a pressure probe NAME also writes NAME_wet)");
     c.probes.push_back(p);
   };
   c.probe_write_wetted = prm.get_bool("Write wetted fraction");
@@ -375,8 +387,6 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
       p.x1 = std::stod(v[2]);
       p.z1 = std::stod(v[3]);
       p.segment = true;
-      names.insert(p.name + "_Fx");
-      names.insert(p.name + "_Fz");
       add_probe("Forces", p);
     }
   std::vector<std::pair<std::string, double>> paddle_pressure;
@@ -431,12 +441,20 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         wm.type == sph::WavemakerType::piston ? waves::PaddleType::piston : waves::PaddleType::flap;
       const std::string signal = prm.get("Signal");
       const double ramp_time = prm.get_double("Ramp time");
+      // The signal generators divide by these; zero is refused here, with the entry's name.
+      auto positive = [&](const char *entry, const char *unit, const char *what) {
+        const double v = prm.get_double(entry);
+        if (!(v > 0))
+          refuse(file, std::string("Wavemaker/") + entry,
+                 "is " + str(v) + " " + unit + " for the " + signal + " signal", std::string("a positive ") + what);
+        return v;
+      };
       std::shared_ptr<const waves::PaddleMotion> motion;
       if (signal == "regular")
         {
           waves::RegularWaveSpec r;
-          r.height = prm.get_double("Wave height");
-          r.period = prm.get_double("Wave period");
+          r.height = positive("Wave height", "m", "height");
+          r.period = positive("Wave period", "s", "period");
           r.depth = depth;
           r.paddle = paddle;
           r.hinge_above_bed = wm.hinge_z;
@@ -445,17 +463,17 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
           r.second_order_theory = theory.second_order;
           r.ramp_time = ramp_time;
           r.gravity = c.gravity;
-          if (!(r.period > 0)) refuse(file, "Wavemaker/Wave period", "is 0", "a positive period");
           motion = waves::make_regular_paddle(r);
         }
       else if (signal == "sinusoidal")
-        motion = waves::make_sinusoidal_paddle(prm.get_double("Stroke"), prm.get_double("Angular frequency"), ramp_time);
+        motion = waves::make_sinusoidal_paddle(positive("Stroke", "m", "stroke"),
+                                               positive("Angular frequency", "rad/s", "angular frequency"), ramp_time);
       else if (signal == "irregular")
         {
           waves::IrregularWaveSpec r;
           r.spectrum = prm.get("Spectrum") == "jonswap" ? waves::SpectrumType::jonswap : waves::SpectrumType::bretschneider;
-          r.significant_height = prm.get_double("Wave height");
-          r.peak_period = prm.get_double("Wave period");
+          r.significant_height = positive("Wave height", "m", "significant height");
+          r.peak_period = positive("Wave period", "s", "peak period");
           r.gamma = prm.get_double("Peak enhancement");
           r.components = prm.get_integer("Components");
           r.seed = static_cast<unsigned>(prm.get_integer("Seed"));
@@ -470,7 +488,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         {
           if (wm.type != sph::WavemakerType::piston)
             refuse(file, "Wavemaker/Signal", "is solitary for a flap", "solitary waves with a piston");
-          motion = waves::make_goring_solitary_paddle(prm.get_double("Wave height"), depth, c.gravity,
+          motion = waves::make_goring_solitary_paddle(positive("Wave height", "m", "height"), depth, c.gravity,
                                                       read_wave_theory_entries(prm).solitary);
         }
       else
@@ -535,6 +553,9 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
       waves::IrregularWaveSpec r;
       r.spectrum = waves::SpectrumType::bretschneider;
       r.significant_height = prm.get_double("Significant height");
+      if (!(r.significant_height > 0))
+        refuse(file, "Tank motion/Significant height", "is " + str(r.significant_height) + " m",
+               "a positive height for the random motion");
       const double wp = prm.get_double("Peak angular frequency");
       if (!(wp > 0)) refuse(file, "Tank motion/Peak angular frequency", "is 0", "a positive frequency");
       r.peak_period = 2 * M_PI / wp;
@@ -596,8 +617,6 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
       p.z1 = zb;
       p.segment = true;
       p.frame = sph::ProbeFrame::paddle;
-      names.insert(p.name + "_Fx");
-      names.insert(p.name + "_Fz");
       add_probe("Paddle force", p);
     }
 
@@ -637,15 +656,18 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         refuse(file, "Geometry/Fluid/Initial velocity", "'" + velocity + "' is not a valid pair of formulas",
                "'u(x,z); w(x,z)', two muparser expressions separated by ';'");
       }
-    try
-      {
-        (void)f->value(dealii::Point<2>(0.0, 0.0), 1);
-      }
-    catch (const std::exception &)
-      {
-        refuse(file, "Geometry/Fluid/Initial velocity", "'" + velocity + "' is not a valid pair of formulas",
-               "'u(x,z); w(x,z)', two muparser expressions separated by ';'");
-      }
+    // muparser finds an undefined name only when it evaluates: both formulas, at one point.
+    for (unsigned k = 0; k < 2; ++k)
+      try
+        {
+          (void)f->value(dealii::Point<2>(0.0, 0.0), k);
+        }
+      catch (const std::exception &)
+        {
+          refuse(file, "Geometry/Fluid/Initial velocity",
+                 "'" + velocity + "': its " + (k == 0 ? "u" : "w") + " formula is not valid",
+                 "'u(x,z); w(x,z)', two muparser expressions separated by ';' (constants pi, g)");
+        }
     c.initial_velocity = [f](double x, double z, double &u, double &w) {
       const dealii::Point<2> p(x, z);
       u = f->value(p, 0);
@@ -672,12 +694,38 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
                "blocks inside Geometry/Tank");
       fluid_top = std::max(fluid_top, b.z1);
       min_depth = std::min(min_depth, std::min(b.z1 - b.z0, b.x1 - b.x0));
+      // Each block is filled on its own lattice: where two overlap the water would be there twice.
+      for (std::size_t j = 0; j < k; ++j)
+        {
+          const auto &o = c.fluid_blocks[j];
+          if (std::min(b.x1, o.x1) - std::max(b.x0, o.x0) > eps && std::min(b.z1, o.z1) - std::max(b.z0, o.z0) > eps)
+            refuse(file, "Geometry/Fluid/Blocks", which + " overlaps block " + str(j + 1),
+                   "blocks that do not overlap (they may share an edge)");
+        }
     }
   if (!(c.dp < min_depth))
     refuse(file, "SPH/Particle spacing",
            "is " + str(c.dp) + " m, not smaller than the water depth or width of a fluid block (" +
              str(min_depth) + " m)",
            "0 < dp < the smallest block dimension (aim for 20 or more particles across)");
+  {
+    // The particle count before anything is allocated: the fluid lattice of the blocks and the
+    // wall layers around the tank (and over it with a lid). A run measures about 1.1 kB per
+    // particle at its peak (docs/performance.md, "peak memory per particle"), so a spacing far too
+    // fine for the machine is refused here, not after minutes of swapping.
+    double fluid_area = 0;
+    for (const auto &b : c.fluid_blocks) fluid_area += (b.x1 - b.x0) * (b.z1 - b.z0);
+    const double layers = c.layers(), ring = 2 * (H + layers * c.dp) + (c.tank_closed_top ? 2 : 1) * (L + 2 * layers * c.dp);
+    const double particles = fluid_area / (c.dp * c.dp) + layers * ring / c.dp;
+    const double bytes = 1100.0 * particles;
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    if (particles > 4e9 || (memory > 0 && bytes > memory))
+      refuse(file, "SPH/Particle spacing",
+             "is " + str(c.dp) + " m: the fluid blocks and the tank walls then take about " + str(particles) +
+               " particles, which need about " +
+               str(bytes / (1 << 30)) + " GiB; this machine has " + str(memory / (1 << 30)) + " GiB",
+             "a spacing whose particles fit in memory (about 1.1 kB each, at most 4e9 particles)");
+  }
   if (c.support_radius() >= std::min(L, H))
     refuse(file, "SPH/Particle spacing",
            "gives a kernel support radius of " + str(c.support_radius()) +
@@ -728,9 +776,19 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         refuse(file, "Probes/Pressure", "puts probe '" + p.name + "' at (" + str(p.x) + ", " + str(p.z) +
                                          ") m, outside the tank",
                "points in [0, " + str(L) + "] x [0, " + str(H) + "] m (on a wall or in the fluid)");
-      if (p.type == sph::ProbeType::gauge && (p.x < -eps || p.x > L + eps))
-        refuse(file, "Probes/Gauges", "puts gauge '" + p.name + "' at x = " + str(p.x) + " m, outside the tank",
-               "x in [0, " + str(L) + "] m");
+      if ((p.type == sph::ProbeType::gauge || p.type == sph::ProbeType::runup) && (p.x < -eps || p.x > L + eps))
+        refuse(file, p.type == sph::ProbeType::gauge ? "Probes/Gauges" : "Probes/Run-up",
+               "puts gauge '" + p.name + "' at x = " + str(p.x) + " m, outside the tank", "x in [0, " + str(L) + "] m");
+      if (p.type == sph::ProbeType::force && p.frame == sph::ProbeFrame::tank)
+        {
+          if (outside(p.x, p.z) || outside(p.x1, p.z1))
+            refuse(file, "Probes/Forces", "puts segment '" + p.name + "' from (" + str(p.x) + ", " + str(p.z) + ") to (" +
+                                            str(p.x1) + ", " + str(p.z1) + ") m, outside the tank",
+                   "end points in [0, " + str(L) + "] x [0, " + str(H) + "] m (on a wall)");
+          if (!(std::hypot(p.x1 - p.x, p.z1 - p.z) > eps))
+            refuse(file, "Probes/Forces", "gives segment '" + p.name + "' zero length",
+                   "'x0, z0, x1, z1' with distinct end points");
+        }
     }
   return c;
 }

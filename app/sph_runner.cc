@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <optional>
 #include <filesystem>
@@ -139,12 +140,23 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       out.continue_probes(sim->probe_names(), t_start);
       snapshots.continue_series(t_start);
     }
-  else
-    {
-      out.open_probes(sim->probe_names());
-      out.write_probes(0.0, sim->probe_values());
-      if (rs.snapshot_interval > 0) snapshots.write(snapshot(*sim));
-    }
+  std::string status = "ok", message;
+  int code = 0;
+  if (!opt.resume)
+    try
+      {
+        out.open_probes(sim->probe_names());
+        out.write_probes(0.0, sim->probe_values());
+        if (rs.snapshot_interval > 0) write_output("a particle snapshot", [&] { snapshots.write(snapshot(*sim)); });
+      }
+    catch (const OutputError &e)
+      {
+        // Nothing can be written: the run does not start (run.json says why, if it can).
+        status = "failed";
+        message = std::string("output failure: ") + e.what();
+        code = 4;
+        std::cerr << "hyflume: " << message << std::endl;
+      }
   // A checkpoint re-sorts the particles (sph::Simulation::checkpoint): taken at fixed simulated
   // times, it leaves a run reproducible, and a run resumed from one continues as this one does.
   double last_checkpoint = opt.resume ? t_start : -1;
@@ -174,7 +186,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   sph::RunStatistics tenth_start = sim->statistics();
   double tenth_wall = 0;
   int tenth = 1;
-  while (tenth * rs.end_time / 10 <= t_start + 1e-12) ++tenth; // resumed: the tenths still to come
+  while (tenth < 10 && tenth * rs.end_time / 10 <= t_start + 1e-12) ++tenth; // resumed: the tenths still to come
   auto close_tenth = [&](double t) {
     const auto &a = sim->statistics();
     const double steps = static_cast<double>(a.steps - tenth_start.steps);
@@ -201,12 +213,10 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   advance_past(next_probe, rs.probe_interval, t_start, eps);
   advance_past(next_snap, rs.snapshot_interval, t_start, eps);
   advance_past(next_checkpoint, rs.checkpoint_interval, t_start, eps);
-  std::string status = "ok", message;
-  int code = 0;
   std::optional<StopSignals> signals(std::in_place);
   try
     {
-      while (sim->time() < rs.end_time - 1e-12)
+      while (code == 0 && sim->time() < rs.end_time - 1e-12)
         {
           sim->step();
           const double t = sim->time();
@@ -220,7 +230,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
             }
           if (rs.snapshot_interval > 0 && t >= next_snap - eps)
             {
-              snapshots.write(snapshot(*sim));
+              write_output("a particle snapshot", [&] { snapshots.write(snapshot(*sim)); });
               advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
           if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps)
@@ -249,9 +259,16 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       message = std::string("numerical failure: ") + e.what();
       code = 3;
     }
+  catch (const OutputError &e)
+    {
+      status = "failed";
+      message = std::string("output failure: ") + e.what();
+      code = 4;
+      std::cerr << "hyflume: " << message << std::endl; // run.json may not be writable either
+    }
   signals.reset();
   progress.finish(sim->time(), sim->statistics().steps);
-  if (code != 0 && rs.snapshot_interval > 0)
+  if (code != 0 && code != 4 && rs.snapshot_interval > 0)
     {
       try { snapshots.write(snapshot(*sim)); } catch (...) {}
     }
@@ -259,7 +276,8 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   // After the snapshot: the checkpoint re-sorts the particles.
   // A resumed run brings the checkpoint up to its end even without an interval of its own, so that
   // the next --resume does not go back to the old one and drop this part's rows.
-  if ((rs.checkpoint_interval > 0 || opt.resume) && code != 3 && last_checkpoint != sim->time()) write_checkpoint_now();
+  if ((rs.checkpoint_interval > 0 || opt.resume) && code != 3 && code != 4 && last_checkpoint != sim->time())
+    write_checkpoint_now();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto &st = sim->statistics();
   run["status"] = status;

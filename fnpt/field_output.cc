@@ -63,10 +63,10 @@ void write_dataset(hid_t file, const std::string &name, hid_t type, const void *
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(2, dims, nullptr);
   const hid_t set = H5Dcreate2(file, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (set < 0) throw std::runtime_error("HDF5: cannot create dataset " + name);
-  H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  H5Dclose(set);
+  const bool written = set >= 0 && H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (set >= 0) H5Dclose(set);
   H5Sclose(space);
+  if (!written) throw std::runtime_error("HDF5 cannot write the dataset " + name);
 }
 
 } // namespace
@@ -144,19 +144,31 @@ void FieldWriter::write(const NumericalWaveTank &tank)
   std::snprintf(name, sizeof name, "fnpt_%06zu.h5", entries_.size());
   const fs::path path = fs::path(dir_) / "snapshots" / name;
   const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("HDF5: cannot create " + path.string());
-  write_dataset(file, "nodes", H5T_NATIVE_DOUBLE, nodes.data(), n_nodes, 2);
-  write_dataset(file, "cells", H5T_NATIVE_UINT, cells.data(), n_cells, 4);
-  for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
-    write_dataset(file, filter.get_data_set_name(i), H5T_NATIVE_DOUBLE, sets[i].data(), n_nodes,
-                  filter.get_data_set_dim(i));
-  const hsize_t one = 1;
-  const hid_t aspace = H5Screate_simple(1, &one, nullptr);
-  const hid_t attr = H5Acreate2(file, "time", H5T_NATIVE_DOUBLE, aspace, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(attr, H5T_NATIVE_DOUBLE, &frame->time);
-  H5Aclose(attr);
-  H5Sclose(aspace);
-  H5Fclose(file);
+  if (file < 0) throw std::runtime_error("HDF5 cannot create " + path.string());
+  // The file is closed however the writing ends: one left open by an error (a full disk) is
+  // flushed again by the library at exit, which crashed.
+  try
+    {
+      write_dataset(file, "nodes", H5T_NATIVE_DOUBLE, nodes.data(), n_nodes, 2);
+      write_dataset(file, "cells", H5T_NATIVE_UINT, cells.data(), n_cells, 4);
+      for (unsigned int i = 0; i < filter.n_data_sets(); ++i)
+        write_dataset(file, filter.get_data_set_name(i), H5T_NATIVE_DOUBLE, sets[i].data(), n_nodes,
+                      filter.get_data_set_dim(i));
+      const hsize_t one = 1;
+      const hid_t aspace = H5Screate_simple(1, &one, nullptr);
+      const hid_t attr = H5Acreate2(file, "time", H5T_NATIVE_DOUBLE, aspace, H5P_DEFAULT, H5P_DEFAULT);
+      const bool written = attr >= 0 && H5Awrite(attr, H5T_NATIVE_DOUBLE, &frame->time) >= 0;
+      if (attr >= 0) H5Aclose(attr);
+      H5Sclose(aspace);
+      if (!written) throw std::runtime_error("HDF5 cannot write the time of " + path.string());
+    }
+  catch (...)
+    {
+      H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+      H5Fclose(file);
+      throw;
+    }
+  if (H5Fclose(file) < 0) throw std::runtime_error("HDF5 cannot finish " + path.string());
   entries_.push_back({frame->time, std::string("snapshots/") + name, n_nodes, n_cells});
   write_index();
 }
@@ -200,6 +212,14 @@ void FieldWriter::write_index() const
         x << "      </Grid>\n";
       }
     x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+    x.close();
+    if (!x)
+      {
+        // The index stays as it was (a full disk must not leave it empty).
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw std::runtime_error("cannot write " + tmp.string() + " (is the disk full?)");
+      }
   }
   fs::rename(tmp, target);
 }

@@ -1160,7 +1160,8 @@ double Simulation::run_up(double x, ProbeFrame frame) const
       if (b.motion) b.placement.rest_of(ps_.x[i], ps_.z[i], xr, zr);
       if (std::abs(xr - x) < 2 * config_.dp) zmax = std::max(zmax, zr);
     }
-  return zmax;
+  // No fluid there: dry, NaN as a dry gauge reads.
+  return zmax > -std::numeric_limits<double>::infinity() ? zmax : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Simulation::front_position() const

@@ -79,6 +79,41 @@ add_test(NAME cli.refuses.set_value_named_as_from_set
 set_tests_properties(cli.refuses.set_unknown_entry cli.refuses.set_bad_value cli.refuses.missing_file
                      cli.refuses.bad_threads cli.refuses.misspelt_bundled_case cli.refuses.set_of_the_solver
                      cli.refuses.set_value_named_as_from_set PROPERTIES LABELS "cli")
+# Values that pass their entry's pattern but would hang, exhaust the memory, double the water,
+# write garbage columns or fail inside a generator: refused by `check` (and so by `run`), naming
+# the entry. hyflume_refuses(NAME TEXT ARGS...) adds cli.refuses.NAME.
+function(hyflume_refuses name expected)
+  add_test(NAME cli.refuses.${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_refused.sh $<TARGET_FILE:hyflume> "${expected}" ${ARGN})
+  set_tests_properties(cli.refuses.${name} PROPERTIES LABELS "cli")
+endfunction()
+set(FLUME_CASE ${CMAKE_CURRENT_SOURCE_DIR}/../cases/wave_flume_regular.prm)
+hyflume_refuses(probe_interval_too_small "entry 'Time/Probe interval' is 1e-20 s" check ${GOOD_CASE} --set "Time/Probe interval=1e-20")
+hyflume_refuses(end_time_too_small "entry 'Time/End time' is 1e-100 s" check ${GOOD_CASE} --set "Time/End time=1e-100")
+hyflume_refuses(zero_maximum_time_step "SPH/Time stepping/Maximum time step" check ${GOOD_CASE}
+                --set "SPH/Time stepping/Maximum time step=0")
+hyflume_refuses(particles_beyond_memory "GiB; this machine has" check ${GOOD_CASE} --set "SPH/Particle spacing=1e-5")
+hyflume_refuses(run_up_outside_tank "entry 'Probes/Run-up' puts gauge 'r'" check ${GOOD_CASE} --set "Probes/Run-up=r: 7")
+hyflume_refuses(force_of_zero_length "gives segment 'f' zero length" check ${GOOD_CASE} --set "Probes/Forces=f: 0, 0.5, 0, 0.5")
+hyflume_refuses(force_outside_tank "puts segment 'f' from (0, 0) to (0, 7) m" check ${GOOD_CASE} --set "Probes/Forces=f: 0, 0, 0, 7")
+hyflume_refuses(force_column_repeated "whose column 'w_Fx' repeats" check ${GOOD_CASE}
+                --set "Probes/Gauges=w_Fx: 1" --set "Probes/Forces=w: 2, 0, 2, 1")
+hyflume_refuses(subnormal_number "1e-320 is beyond the range of a double" check ${GOOD_CASE} --set "SPH/Particle spacing=1e-320")
+hyflume_refuses(time_series_nan "line 3: 'nan' is not a finite number" check ${GOOD_CASE} --set "Tank motion/Type=time_series"
+                --set "Tank motion/Time series quantity=horizontal"
+                --set "Tank motion/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/nan_motion.csv")
+hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequency' is 0 rad/s" check ${FLUME_CASE}
+                --set "Wavemaker/Signal=sinusoidal" --set "Wavemaker/Angular frequency=0")
+hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm
+                --set "Physics/Gravity=0")
+hyflume_refuses(reference_zero_length "LinearSloshingTank" reference sloshing --length 0)
+# A run that cannot write its output stops with exit code 4 and says so in run.json.
+add_test(NAME cli.output_failure_stops_the_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_failure.sh $<TARGET_FILE:hyflume> ${GOOD_CASE})
+add_test(NAME cli.fnpt_output_failure_stops_the_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_failure.sh $<TARGET_FILE:hyflume>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm)
+set_tests_properties(cli.output_failure_stops_the_run cli.fnpt_output_failure_stops_the_run PROPERTIES LABELS "cli")
 # Each --set takes one value: the case may come after the options.
 add_test(NAME cli.set_before_the_case
          COMMAND $<TARGET_FILE:hyflume> check --set "Time/End time=2" --set "Time/Probe interval=0.02" ${GOOD_CASE})
