@@ -425,27 +425,78 @@ std::size_t first_non_utf8(const std::string &s)
   return std::string::npos;
 }
 
-/// Refuses a case file whose text outside comments is not UTF-8 (a Latin-1 'ä' in a description),
-/// or that starts with a byte-order mark, naming the line: deal.II would take the bytes as they
-/// are and the run could not write its run.json.
-void check_utf8_text(const std::string &path)
+/// Reads a case file's text as deal.II's ParameterHandler does (CR before LF dropped, a trailing
+/// backslash joins the next line, '#' starts a comment, keywords in either case, blanks in names
+/// collapsed) and refuses, naming the line:
+///  - text outside comments that is not UTF-8 (a Latin-1 'ä' in a description), or a byte-order
+///    mark: deal.II would take the bytes as they are, and the run could not write its run.json;
+///  - an entry set twice in one file: deal.II keeps the last value silently, so a case edited by
+///    appending would run with a value its reader may not see.
+void check_case_text(const std::string &path)
 {
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  for (std::size_t lineno = 1; std::getline(in, line); ++lineno)
+  std::string raw, logical;
+  std::size_t lineno = 0, logical_start = 0;
+  std::vector<std::string> sections;
+  std::map<std::string, std::size_t> set_on_line;
+  auto lower = [](std::string w) {
+    for (char &ch : w) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return w;
+  };
+  auto collapse = [](const std::string &name) {
+    std::string out;
+    for (char ch : internal::trim(name))
+      if (ch == ' ' || ch == '\t')
+        {
+          if (!out.empty() && out.back() != ' ') out += ' ';
+        }
+      else
+        out += ch;
+    return out;
+  };
+  while (std::getline(in, raw))
     {
-      if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+      ++lineno;
+      if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+      if (lineno == 1 && raw.rfind("\xEF\xBB\xBF", 0) == 0)
         throw InputError("case file '" + path + "', line 1: starts with a UTF-8 byte-order mark; allowed: "
                          "plain UTF-8 text without it (save the file without a BOM)");
-      const std::string text = line.substr(0, line.find('#'));
+      if (logical.empty()) logical_start = lineno;
+      logical += raw;
+      if (!logical.empty() && logical.back() == '\\')
+        {
+          logical.pop_back();
+          continue;
+        }
+      const std::string text = logical.substr(0, logical.find('#'));
+      logical.clear();
       const auto bad = first_non_utf8(text);
       if (bad != std::string::npos)
         {
           char byte[8];
           std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
-          throw InputError("case file '" + path + "', line " + std::to_string(lineno) + ": byte " + byte +
-                           " at column " + std::to_string(bad + 1) + " (after '" + internal::trim(text.substr(0, bad)) +
+          throw InputError("case file '" + path + "', line " + std::to_string(logical_start) + ": byte " + byte +
+                           " (after '" + internal::trim(text.substr(0, bad)) +
                            "') is not UTF-8 text; allowed: UTF-8 (save the file as UTF-8, e.g. iconv -f latin1 -t utf-8)");
+        }
+      const std::string line = internal::trim(text);
+      const auto space = line.find_first_of(" \t");
+      const std::string keyword = lower(line.substr(0, space));
+      const std::string rest = space == std::string::npos ? std::string() : line.substr(space + 1);
+      if (keyword == "subsection")
+        sections.push_back(collapse(rest));
+      else if (keyword == "end" && !sections.empty())
+        sections.pop_back();
+      else if (keyword == "set")
+        {
+          std::string entry;
+          for (const auto &sec : sections) entry += sec + "/";
+          entry += collapse(rest.substr(0, rest.find('=')));
+          const auto [it, first] = set_on_line.emplace(entry, logical_start);
+          if (!first)
+            throw InputError("case file '" + path + "', line " + std::to_string(logical_start) + ": entry '" + entry +
+                             "' is set again (first on line " + std::to_string(it->second) +
+                             "); allowed: one 'set' per entry (deal.II would keep the last one silently)");
         }
     }
 }
@@ -511,7 +562,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     std::ifstream probe(path);
     if (!probe) throw InputError("case file '" + path + "' cannot be read");
   }
-  check_utf8_text(path);
+  check_case_text(path);
   CaseFile cf;
   Impl &d = *cf.impl_;
   d.path = path;

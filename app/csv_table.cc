@@ -28,6 +28,8 @@ void on_row(int, void *data)
 }
 bool numeric(const std::string &s, double &v)
 {
+  // strtod also reads hexadecimal ("0x10" as 16), which the case files do not take either.
+  if (s.find_first_of("xX") != std::string::npos) return false;
   const char *b = s.c_str();
   char *e = nullptr;
   v = std::strtod(b, &e);

@@ -404,7 +404,17 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     return std::filesystem::path(p).is_absolute() || case_dir.empty() ? p : case_dir + "/" + p;
   };
   auto time_formula = [&](const std::string &entry, const std::string &expr) {
-    return formula(file, entry, expr, "t", formula_constants(c.gravity), 0.0);
+    auto f = formula(file, entry, expr, "t", formula_constants(c.gravity), 0.0);
+    // A motion must stay finite over the whole run ('sqrt(0.5 - t)' is not past t = 0.5 s): found
+    // here, it names the entry; found by the run, it would be a NaN in the particle state.
+    for (int k = 1; k <= 1000; ++k)
+      {
+        const double t = settings.end_time * k / 1000;
+        if (!std::isfinite(f(t)))
+          refuse(file, entry, "'" + expr + "' is not finite at t = " + str(t) + " s, within the run",
+                 "a formula in t that is finite from 0 to Time/End time");
+      }
+    return f;
   };
   auto table = [&](const std::string &entry, const std::string &name) {
     if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");

@@ -102,6 +102,8 @@ hyflume_refuses(subnormal_number "1e-320 is beyond the range of a double" check 
 hyflume_refuses(time_series_nan "line 3: 'nan' is not a finite number" check ${GOOD_CASE} --set "Tank motion/Type=time_series"
                 --set "Tank motion/Time series quantity=horizontal"
                 --set "Tank motion/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/nan_motion.csv")
+hyflume_refuses(motion_formula_not_finite_in_the_run "'sqrt(0.005-t)' is not finite at t = 0.01 s" check ${GOOD_CASE}
+                --set "Tank motion/Type=formula" --set "Tank motion/Horizontal=sqrt(0.005-t)")
 hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequency' is 0 rad/s" check ${FLUME_CASE}
                 --set "Wavemaker/Signal=sinusoidal" --set "Wavemaker/Angular frequency=0")
 hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm
