@@ -117,7 +117,17 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
     }
   // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator.
-  const double lambda_max = tank->max_dtn_eigenvalue();
+  // Its power iteration evaluates the rates, which fail on a set-up that cannot run (a motion of
+  // 1e160 m): part of the set-up, so refused as bad input.
+  double lambda_max = 0;
+  try
+    {
+      lambda_max = tank->max_dtn_eigenvalue();
+    }
+  catch (const fnpt::NumericalFailure &e)
+    {
+      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
+    }
   const double omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
   const bool abm4 = cfg.integrator == fnpt::TimeIntegrator::abm4;
   const double omega_dt_bound = fnpt::stable_omega_dt(cfg.integrator);
