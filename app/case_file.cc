@@ -279,6 +279,39 @@ std::map<std::string, DeclaredSection> declared_sections(const nlohmann::ordered
 /// misspelt name the nearest declared one and the names allowed there. `prm` (null: the solver
 /// is not known yet, the structure alone is checked) holds the declarations; values are tried on
 /// it, which does not matter since the file is refused. Returns `raw` if no line is found at fault.
+/// Calls scan(line, number) for each logical line of a .prm file as deal.II's ParameterHandler
+/// reads it: each physical line trimmed (a CRLF file's CR too), one ending in a backslash joined
+/// with the next with nothing in between, numbered by its first physical line (but one continued
+/// to the end of the file by the last). Comments are left in. Stops at the first scan that
+/// returns a non-empty message, and returns it ("" if none does).
+template <class Scan>
+std::string for_each_prm_line(const std::string &path, Scan &&scan)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string physical, joined;
+  bool continued = false;
+  int number = 0, first = 0;
+  while (std::getline(in, physical))
+    {
+      ++number;
+      if (!continued) first = number;
+      std::string line = internal::trim(physical);
+      if (!line.empty() && line.back() == '\\')
+        {
+          line.pop_back();
+          joined += line;
+          continued = true;
+          continue;
+        }
+      joined += line;
+      continued = false;
+      if (std::string m = scan(joined, first); !m.empty()) return m;
+      joined.clear();
+    }
+  if (continued) return scan(joined, number);
+  return {};
+}
+
 std::string case_file_error(const std::string &path, ParameterHandler *prm, const std::string &solver,
                             const std::string &raw)
 {
@@ -371,31 +404,7 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
   if (extension != ".prm") return raw;
-  // deal.II numbers a continued line by its first physical line (but one continued to the end of
-  // the file by the last).
-  std::ifstream in(path);
-  std::string physical, joined;
-  bool continued = false;
-  int number = 0, first = 0;
-  while (std::getline(in, physical))
-    {
-      ++number;
-      if (!continued) first = number;
-      std::string line = trim(physical);
-      if (!line.empty() && line.back() == '\\')
-        {
-          line.pop_back();
-          joined += line;
-          continued = true;
-          continue;
-        }
-      joined += line;
-      continued = false;
-      if (const std::string m = scan(joined, first); !m.empty()) return m;
-      joined.clear();
-    }
-  if (continued)
-    if (const std::string m = scan(joined, number); !m.empty()) return m;
+  if (const std::string m = for_each_prm_line(path, scan); !m.empty()) return m;
   if (!stack.empty())
     return "case file '" + path + "': subsection '" + join(stack, "/") + "' opened on line " +
            std::to_string(opened_at.back()) + " has no 'end'";
@@ -425,80 +434,82 @@ std::size_t first_non_utf8(const std::string &s)
   return std::string::npos;
 }
 
-/// Reads a case file's text as deal.II's ParameterHandler does (CR before LF dropped, a trailing
-/// backslash joins the next line, '#' starts a comment, keywords in either case, blanks in names
-/// collapsed) and refuses, naming the line:
+/// The state of check_case_text across a file and the files it includes.
+struct CaseTextScan
+{
+  std::vector<std::string> sections;
+  std::map<std::string, std::pair<std::string, int>> set_where; // entry -> file, line
+  int depth = 0;                                 // of includes
+};
+
+/// Reads a case file's text as deal.II's ParameterHandler does (for_each_prm_line, '#' starts a
+/// comment, keywords in lower or upper case, 'include FILE' read in place, FILE as given) and
+/// refuses, naming the file and line:
 ///  - text outside comments that is not UTF-8 (a Latin-1 'ä' in a description), or a byte-order
 ///    mark: deal.II would take the bytes as they are, and the run could not write its run.json;
-///  - an entry set twice in one file: deal.II keeps the last value silently, so a case edited by
-///    appending would run with a value its reader may not see.
+///  - an entry set twice (in the file or in the files it includes): deal.II keeps the last value
+///    silently, so a case edited by appending would run with a value its reader may not see.
+/// Other faults of the syntax are left to deal.II's parser, and its messages (case_file_error).
+void check_case_text(const std::string &path, CaseTextScan &state)
+{
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (extension == ".json" || extension == ".xml" || state.depth > 20) return; // read by deal.II as such
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string first;
+    if (std::getline(in, first) && first.rfind("\xEF\xBB\xBF", 0) == 0)
+      throw InputError("case file '" + path + "', line 1: starts with a UTF-8 byte-order mark; allowed: "
+                       "plain UTF-8 text without it (save the file without a BOM)");
+  }
+  auto starts = [](const std::string &t, const char *lower, const char *upper) {
+    return t.rfind(lower, 0) == 0 || t.rfind(upper, 0) == 0;
+  };
+  for_each_prm_line(path, [&](std::string line, int number) -> std::string {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    const std::string where = "case file '" + path + "', line " + std::to_string(number);
+    if (const auto bad = first_non_utf8(line); bad != std::string::npos)
+      {
+        char byte[8];
+        std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(line[bad]));
+        throw InputError(where + ": byte " + byte + " (after '" + internal::trim(line.substr(0, bad)) +
+                         "') is not UTF-8 text; allowed: UTF-8 (save the file as UTF-8, e.g. iconv -f latin1 -t utf-8)");
+      }
+    std::replace(line.begin(), line.end(), '\t', ' ');
+    line = internal::trim(line);
+    if (starts(line, "subsection ", "SUBSECTION "))
+      state.sections.push_back(internal::trim(line.substr(11)));
+    else if (starts(line, "end", "END") && !state.sections.empty())
+      state.sections.pop_back();
+    else if (starts(line, "include ", "INCLUDE "))
+      {
+        ++state.depth;
+        check_case_text(internal::trim(line.substr(8)), state);
+        --state.depth;
+      }
+    else if (starts(line, "set ", "SET "))
+      {
+        std::string entry;
+        for (const auto &sec : state.sections) entry += sec + "/";
+        const std::string rest = line.substr(4);
+        entry += internal::trim(rest.substr(0, rest.find('=')));
+        const auto [it, first] = state.set_where.emplace(entry, std::make_pair(path, number));
+        if (!first)
+          {
+            const auto &[file, line_first] = it->second;
+            throw InputError(where + ": entry '" + entry + "' is set again (first " +
+                             (file == path ? "on line " : "in '" + file + "', line ") + std::to_string(line_first) +
+                             "); allowed: one 'set' per entry (deal.II would keep the last one silently)");
+          }
+      }
+    return {};
+  });
+}
+
 void check_case_text(const std::string &path)
 {
-  std::ifstream in(path, std::ios::binary);
-  std::string raw, logical;
-  std::size_t lineno = 0, logical_start = 0;
-  std::vector<std::string> sections;
-  std::map<std::string, std::size_t> set_on_line;
-  auto lower = [](std::string w) {
-    for (char &ch : w) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return w;
-  };
-  auto collapse = [](const std::string &name) {
-    std::string out;
-    for (char ch : internal::trim(name))
-      if (ch == ' ' || ch == '\t')
-        {
-          if (!out.empty() && out.back() != ' ') out += ' ';
-        }
-      else
-        out += ch;
-    return out;
-  };
-  while (std::getline(in, raw))
-    {
-      ++lineno;
-      if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-      if (lineno == 1 && raw.rfind("\xEF\xBB\xBF", 0) == 0)
-        throw InputError("case file '" + path + "', line 1: starts with a UTF-8 byte-order mark; allowed: "
-                         "plain UTF-8 text without it (save the file without a BOM)");
-      if (logical.empty()) logical_start = lineno;
-      logical += raw;
-      if (!logical.empty() && logical.back() == '\\')
-        {
-          logical.pop_back();
-          continue;
-        }
-      const std::string text = logical.substr(0, logical.find('#'));
-      logical.clear();
-      const auto bad = first_non_utf8(text);
-      if (bad != std::string::npos)
-        {
-          char byte[8];
-          std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
-          throw InputError("case file '" + path + "', line " + std::to_string(logical_start) + ": byte " + byte +
-                           " (after '" + internal::trim(text.substr(0, bad)) +
-                           "') is not UTF-8 text; allowed: UTF-8 (save the file as UTF-8, e.g. iconv -f latin1 -t utf-8)");
-        }
-      const std::string line = internal::trim(text);
-      const auto space = line.find_first_of(" \t");
-      const std::string keyword = lower(line.substr(0, space));
-      const std::string rest = space == std::string::npos ? std::string() : line.substr(space + 1);
-      if (keyword == "subsection")
-        sections.push_back(collapse(rest));
-      else if (keyword == "end" && !sections.empty())
-        sections.pop_back();
-      else if (keyword == "set")
-        {
-          std::string entry;
-          for (const auto &sec : sections) entry += sec + "/";
-          entry += collapse(rest.substr(0, rest.find('=')));
-          const auto [it, first] = set_on_line.emplace(entry, logical_start);
-          if (!first)
-            throw InputError("case file '" + path + "', line " + std::to_string(logical_start) + ": entry '" + entry +
-                             "' is set again (first on line " + std::to_string(it->second) +
-                             "); allowed: one 'set' per entry (deal.II would keep the last one silently)");
-        }
-    }
+  CaseTextScan state;
+  check_case_text(path, state);
 }
 
 /// Refuses a number in a Double entry (or in a list of them) that strtod cannot hold: deal.II's
@@ -507,14 +518,15 @@ void check_number_range(const std::string &path, const nlohmann::ordered_json &t
 {
   std::vector<std::pair<std::string, nlohmann::ordered_json>> entries;
   collect_entries(tree, "", entries);
-  static const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+  // Numbers only: not the digits of a name such as a probe 'g1e999' in a map's keys.
+  static const std::regex number(R"((^|[^A-Za-z0-9_.])([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?))");
   for (const auto &[entry, e] : entries)
     {
       if (e.value("pattern_description", "").find("[Double") == std::string::npos) continue;
       const std::string value = e.value("value", "");
       for (std::sregex_iterator it(value.begin(), value.end(), number), end; it != end; ++it)
         {
-          const std::string tok = it->str();
+          const std::string tok = (*it)[2].str();
           errno = 0;
           const double v = std::strtod(tok.c_str(), nullptr);
           if (errno == ERANGE || (v != 0 && std::fabs(v) < std::numeric_limits<double>::min()))

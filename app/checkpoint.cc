@@ -203,12 +203,17 @@ void write_checkpoint(const std::string &directory, const Checkpoint &c)
     }
   catch (...)
     {
-      H5Fclose(file);
+      close_hdf5_file(file);
       std::error_code ec;
       fs::remove(tmp, ec);
       throw;
     }
-  if (H5Fclose(file) < 0) throw std::runtime_error("HDF5: cannot close " + tmp.string());
+  if (close_hdf5_file(file) < 0)
+    {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error("HDF5: cannot close " + tmp.string());
+    }
   fs::rename(tmp, target);
 }
 

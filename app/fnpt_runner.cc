@@ -205,7 +205,11 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   const bool continue_files = resumed && rank == 0;
   if (!resumed) remove_earlier_run_outputs(dir);
   RunOutput out(dir);
-  if (rank > 0) out.set_echo(false);
+  if (rank > 0)
+    {
+      out.set_echo(false);
+      out.set_scratch(true);
+    }
   fnpt::FieldWriter fields(dir);
 
   nlohmann::json run = run_record(cf);
@@ -292,7 +296,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
         }
       catch (const OutputError &e)
         {
-          initial_output_failure = e.what(); // the loop stops before its first step, on every rank
+          // The loop stops before its first step, on every rank (a scratch copy's failure aside).
+          if (rank == 0) initial_output_failure = e.what();
         }
     }
   const double still_volume = tank->still_water_volume();
@@ -353,6 +358,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       }
     catch (const OutputError &e)
       {
+        if (rank > 0) return; // a scratch copy: rank 0 writes the run's output
         if (!output_failed) output_message = e.what();
         output_failed = 1;
       }

@@ -4,7 +4,21 @@
 
 #include <hdf5.h>
 
+#include <atomic>
+
 namespace hyflume::app {
+
+/// Set when an HDF5 file could not be closed (its last data not written: a full disk). HDF5 keeps
+/// such a file in its tables and crashes in its exit handler flushing it again, so the program
+/// then ends with quick_exit (app/main.cc), even where the run went on (a checkpoint it logged).
+inline std::atomic<bool> hdf5_close_failed{false};
+/// H5Fclose, noting a failure in hdf5_close_failed.
+inline herr_t close_hdf5_file(hid_t file)
+{
+  const herr_t e = H5Fclose(file);
+  if (e < 0) hdf5_close_failed = true;
+  return e;
+}
 
 class QuietHdf5Errors
 {

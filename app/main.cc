@@ -6,6 +6,7 @@
 // (FNPT) wave breaking detected, 130 / 143 stopped by SIGINT / SIGTERM (outputs closed, a
 // checkpoint written if the case asks for them).
 #include "app/case_file.h"
+#include "app/hdf5_quiet.h"
 #include "app/run_output.h"
 #include "app/sph_runner.h"
 #include "waves/analytic_waves.h"
@@ -65,14 +66,15 @@ std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
 } // namespace
 
 namespace {
-/// Exit code 4 after a write failed. HDF5 (1.10) keeps a file whose close failed (a full disk)
-/// in its tables and crashes in its exit handler trying to flush it again, so the program ends
-/// here without the exit handlers; every file of the run is closed by then.
-[[noreturn]] void exit_after_output_failure()
+/// Ends the program with `code` without the exit handlers, after a write failed. HDF5 (1.10)
+/// keeps a file whose close failed (a full disk) in its tables and crashes in its exit handler
+/// flushing it again; every file of the run is closed by then (MPI is finalised by its
+/// at_quick_exit handler).
+[[noreturn]] void exit_after_output_failure(int code = 4)
 {
   std::cout.flush();
   std::cerr.flush();
-  std::quick_exit(4);
+  std::quick_exit(code);
 }
 } // namespace
 
@@ -222,7 +224,7 @@ int main(int argc, char **argv)
       // The runner has logged the reason (a numerical failure, or breaking detected by the FNPT
       // tank); run.json holds it in "message".
       if (code == 3) std::cerr << "hyflume: the run stopped early (see the message in run.json)\n";
-      if (code == 4) exit_after_output_failure();
+      if (code == 4 || hyflume::app::hdf5_close_failed) exit_after_output_failure(code);
       return code;
     }
   catch (const InputError &e)

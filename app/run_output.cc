@@ -87,7 +87,7 @@ void RunOutput::open_probes(const std::vector<std::string> &names)
 {
   errno = 0;
   probes_.open(fs::path(dir_) / "probes.csv");
-  if (!probes_.is_open()) throw write_failure(fs::path(dir_) / "probes.csv");
+  if (!probes_.is_open() && !scratch_) throw write_failure(fs::path(dir_) / "probes.csv");
   probes_ << probes_header(names) << '\n';
   flush_probes();
 }
@@ -143,7 +143,7 @@ void RunOutput::flush_probes()
   if (!probes_.is_open()) return;
   errno = 0;
   probes_.flush();
-  if (!probes_) throw write_failure(fs::path(dir_) / "probes.csv");
+  if (!probes_ && !scratch_) throw write_failure(fs::path(dir_) / "probes.csv");
 }
 
 void RunOutput::write_probes(double t, const std::vector<double> &values)
@@ -170,7 +170,7 @@ void RunOutput::write_probes(double t, const std::vector<double> &values)
       flush_probes();
       probes_flushed_ = now;
     }
-  else if (!probes_)
+  else if (!probes_ && !scratch_)
     throw write_failure(fs::path(dir_) / "probes.csv");
 }
 
@@ -200,6 +200,7 @@ void RunOutput::write_run_json(const nlohmann::json &j)
   std::ofstream out(tmp);
   out << std::setw(2) << record << '\n';
   out.close();
+  if (!out && scratch_) return;
   if (!out)
     {
       const OutputError e = write_failure(target);
@@ -207,7 +208,9 @@ void RunOutput::write_run_json(const nlohmann::json &j)
       fs::remove(tmp, ec);
       throw e;
     }
-  fs::rename(tmp, target);
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec && !scratch_) throw OutputError("cannot write '" + target.string() + "': " + ec.message());
   if (failed_here) throw *probes_failure;
 }
 

@@ -53,6 +53,9 @@ public:
   void log(const std::string &line, bool echo = true);
   /// false: never echo (the MPI ranks other than 0 of an FNPT run).
   void set_echo(bool echo) { echo_ = echo; }
+  /// true: the folder is a scratch copy (the MPI ranks other than 0): a write that fails there is
+  /// ignored, since rank 0 writes the run's output.
+  void set_scratch(bool scratch) { scratch_ = scratch; }
 
   /// Starts probes.csv with the header "t,<names...>".
   void open_probes(const std::vector<std::string> &names);
@@ -83,7 +86,7 @@ private:
   std::ofstream log_, probes_;
   std::vector<char> row_; // one row of probes.csv, formatted
   std::chrono::steady_clock::time_point probes_flushed_{};
-  bool echo_ = true;
+  bool echo_ = true, scratch_ = false;
 };
 
 /// Folder name for a run that names none: runs/<name>-<YYYYmmdd-HHMMSS>.

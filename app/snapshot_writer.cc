@@ -44,14 +44,14 @@ public:
     if (id_ >= 0)
       {
         const QuietHdf5Errors quiet;
-        H5Fclose(id_);
+        close_hdf5_file(id_);
       }
   }
   hid_t id() const { return id_; }
   /// Closes the file, throwing if its last data cannot be written.
   void close()
   {
-    const herr_t e = H5Fclose(id_);
+    const herr_t e = close_hdf5_file(id_);
     id_ = -1;
     if (e < 0) throw std::runtime_error("HDF5 cannot finish " + path_.string());
   }

@@ -7,8 +7,6 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <cmath>
@@ -341,7 +339,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
     for (const std::string &column : columns)
       if (!names.insert(column).second)
         refuse(file, "Probes/" + entry,
-               column == p.name ? "repeats the column name '" + p.name + "'"
+               column == p.name ? "repeats the name '" + p.name + "'"
                                 : "has a probe '" + p.name + "' whose column '" + column + "' repeats a column name",
                "unique probe names other than t, mass and the energy columns (a force NAME writes NAME_Fx and "
                "NAME_Fz; with Write wetted fraction a pressure probe NAME also writes NAME_wet)");
@@ -451,7 +449,8 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
         wm.type == sph::WavemakerType::piston ? waves::PaddleType::piston : waves::PaddleType::flap;
       const std::string signal = prm.get("Signal");
       const double ramp_time = prm.get_double("Ramp time");
-      // The signal generators divide by these; zero is refused here, with the entry's name.
+      // A zero height, period, stroke or frequency makes no wave (and the generators divide by
+      // the periods and frequencies): refused here, with the entry's name, as the FNPT reader does.
       auto positive = [&](const char *entry, const char *unit, const char *what) {
         const double v = prm.get_double(entry);
         if (!(v > 0))
@@ -718,24 +717,6 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
            "is " + str(c.dp) + " m, not smaller than the water depth or width of a fluid block (" +
              str(min_depth) + " m)",
            "0 < dp < the smallest block dimension (aim for 20 or more particles across)");
-  {
-    // The particle count before anything is allocated: the fluid lattice of the blocks and the
-    // wall layers around the tank (and over it with a lid). A run measures about 1.1 kB per
-    // particle at its peak (docs/performance.md, "peak memory per particle"), so a spacing far too
-    // fine for the machine is refused here, not after minutes of swapping.
-    double fluid_area = 0;
-    for (const auto &b : c.fluid_blocks) fluid_area += (b.x1 - b.x0) * (b.z1 - b.z0);
-    const double layers = c.layers(), ring = 2 * (H + layers * c.dp) + (c.tank_closed_top ? 2 : 1) * (L + 2 * layers * c.dp);
-    const double particles = fluid_area / (c.dp * c.dp) + layers * ring / c.dp;
-    const double bytes = 1100.0 * particles;
-    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-    if (particles > 4e9 || (memory > 0 && bytes > memory))
-      refuse(file, "SPH/Particle spacing",
-             "is " + str(c.dp) + " m: the fluid blocks and the tank walls then take about " + str(particles) +
-               " particles, which need about " +
-               str(bytes / (1 << 30)) + " GiB; this machine has " + str(memory / (1 << 30)) + " GiB",
-             "a spacing whose particles fit in memory (about 1.1 kB each, at most 4e9 particles)");
-  }
   if (c.support_radius() >= std::min(L, H))
     refuse(file, "SPH/Particle spacing",
            "gives a kernel support radius of " + str(c.support_radius()) +

@@ -10,6 +10,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <unistd.h>
+
 #include <chrono>
 #include <iostream>
 #include <cmath>
@@ -53,6 +55,31 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   const RunSettings &rs = cf.settings();
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const int threads = omp_get_max_threads();
+
+  // The particle count before anything is allocated: the fluid lattice of the blocks (an upper
+  // bound where a Fluid/Region cuts them) and the wall layers around the tank (and over it with a
+  // lid). A run measures about 1.1 kB per particle at its peak (docs/performance.md, "peak memory
+  // per particle"): a spacing far too fine for this machine is refused here, not after minutes of
+  // swapping. (`check` does not: a case may be prepared for a bigger machine.)
+  {
+    const sph::SphConfig &c = cf.sph();
+    double fluid_area = 0;
+    for (const auto &b : c.fluid_blocks) fluid_area += (b.x1 - b.x0) * (b.z1 - b.z0);
+    const double layers = c.layers(), dp = c.dp;
+    const double ring = 2 * (c.tank_height + layers * dp) + (c.tank_closed_top ? 2 : 1) * (c.tank_length + 2 * layers * dp);
+    const double particles = fluid_area / (dp * dp) + layers * ring / dp, bytes = 1100.0 * particles;
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    if (particles > 4e9 || (memory > 0 && bytes > memory))
+      {
+        std::ostringstream msg;
+        msg.precision(3);
+        msg << "case file '" << cf.path() << "': entry 'SPH/Particle spacing' is " << dp
+            << " m: the fluid blocks and the tank walls then take about " << particles << " particles, which need about "
+            << bytes / (1 << 30) << " GiB; this machine has " << memory / (1 << 30)
+            << " GiB; allowed: a spacing whose particles fit in memory (about 1.1 kB each, at most 4e9 particles)";
+        throw InputError(msg.str());
+      }
+  }
 
   // Set-up first: a refused set-up leaves no output folder behind.
   std::unique_ptr<sph::Simulation> sim;

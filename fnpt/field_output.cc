@@ -164,8 +164,13 @@ void FieldWriter::write(const NumericalWaveTank &tank)
     }
   catch (...)
     {
+      // The exception reports the failure: HDF5's own dump of the close is silenced meanwhile.
+      H5E_auto2_t report = nullptr;
+      void *data = nullptr;
+      H5Eget_auto2(H5E_DEFAULT, &report, &data);
       H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
       H5Fclose(file);
+      H5Eset_auto2(H5E_DEFAULT, report, data);
       throw;
     }
   if (H5Fclose(file) < 0) throw std::runtime_error("HDF5 cannot finish " + path.string());

@@ -241,6 +241,8 @@ void ensure_parallel_environment()
   // thread default (set_thread_limit below may lower it).
   mpi_session = std::make_unique<Utilities::MPI::MPI_InitFinalize>(argc, argv, numbers::invalid_unsigned_int);
   std::atexit([] { mpi_session.reset(); });
+  // hyflume ends with quick_exit after an output failure (app/main.cc): MPI is finalised then too.
+  std::at_quick_exit([] { mpi_session.reset(); });
 }
 
 int mpi_rank() { return mpi_session ? static_cast<int>(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD)) : 0; }

@@ -798,7 +798,7 @@ def solitary(build, threads):
         eps = Hm / d
         # run-up above the still-water reading of the same gauge (the highest particle centre sits
         # dp/2 plus the compression below the surface at rest)
-        R = float(np.max(p["wall"]) - p["wall"][0])
+        R = float(np.nanmax(p["wall"]) - p["wall"][0])  # nan: no fluid at the wall
         R_th = d * (2 * eps + eps ** 2 / 2 + 0.75 * eps ** 3)
         et = Ht / d
         R_th_target = d * (2 * et + et ** 2 / 2 + 0.75 * et ** 3)

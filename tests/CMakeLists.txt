@@ -92,7 +92,7 @@ hyflume_refuses(probe_interval_too_small "entry 'Time/Probe interval' is 1e-20 s
 hyflume_refuses(end_time_too_small "entry 'Time/End time' is 1e-100 s" check ${GOOD_CASE} --set "Time/End time=1e-100")
 hyflume_refuses(zero_maximum_time_step "SPH/Time stepping/Maximum time step" check ${GOOD_CASE}
                 --set "SPH/Time stepping/Maximum time step=0")
-hyflume_refuses(particles_beyond_memory "GiB; this machine has" check ${GOOD_CASE} --set "SPH/Particle spacing=1e-5")
+hyflume_refuses(particles_beyond_memory "GiB; this machine has" run ${GOOD_CASE} --set "SPH/Particle spacing=1e-5")
 hyflume_refuses(run_up_outside_tank "entry 'Probes/Run-up' puts gauge 'r'" check ${GOOD_CASE} --set "Probes/Run-up=r: 7")
 hyflume_refuses(force_of_zero_length "gives segment 'f' zero length" check ${GOOD_CASE} --set "Probes/Forces=f: 0, 0.5, 0, 0.5")
 hyflume_refuses(force_outside_tank "puts segment 'f' from (0, 0) to (0, 7) m" check ${GOOD_CASE} --set "Probes/Forces=f: 0, 0, 0, 7")
