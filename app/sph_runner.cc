@@ -9,9 +9,9 @@
 #include <omp.h>
 #include <sys/resource.h>
 
-#include <algorithm>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <cmath>
@@ -169,6 +169,12 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   std::string status = "ok", message;
   int code = 0;
+  auto stop_for_output_failure = [&](const OutputError &e) {
+    status = "failed";
+    message = std::string("output failure: ") + e.what();
+    code = 4;
+    std::cerr << "hyflume: " << message << std::endl; // run.json may not be writable either
+  };
   if (!opt.resume)
     try
       {
@@ -178,11 +184,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       }
     catch (const OutputError &e)
       {
-        // Nothing can be written: the run does not start (run.json says why, if it can).
-        status = "failed";
-        message = std::string("output failure: ") + e.what();
-        code = 4;
-        std::cerr << "hyflume: " << message << std::endl;
+        stop_for_output_failure(e); // nothing can be written: the run does not start
       }
   // A checkpoint re-sorts the particles (sph::Simulation::checkpoint): taken at fixed simulated
   // times, it leaves a run reproducible, and a run resumed from one continues as this one does.
@@ -288,10 +290,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     }
   catch (const OutputError &e)
     {
-      status = "failed";
-      message = std::string("output failure: ") + e.what();
-      code = 4;
-      std::cerr << "hyflume: " << message << std::endl; // run.json may not be writable either
+      stop_for_output_failure(e);
     }
   signals.reset();
   progress.finish(sim->time(), sim->statistics().steps);
