@@ -47,6 +47,9 @@ struct RunSettings
   double snapshot_interval = 0.0;
   double checkpoint_interval = 0.0; // 0: no checkpoints
   std::string output_directory; // empty: runs/<name>-<timestamp>
+  /// What the reader found worth saying about a valid case (a time series that ends before the
+  /// run does): `check` prints each, a run logs them and keeps them in run.json ("notes").
+  std::vector<std::string> notes;
 };
 
 class CaseFile

@@ -193,7 +193,7 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   prm.leave_subsection();
 }
 
-fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file, const RunSettings &settings)
+fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file, RunSettings &settings)
 {
   using namespace fnpt;
   FnptConfig c;

@@ -243,6 +243,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
        << cfg.cells_x << " x " << cfg.cells_z << " Q" << cfg.fe_degree << " cells, " << tank->n_dofs()
        << " dofs, dt = " << tank->time_step() << " s (omega_max dt = " << num(omega_max_dt) << "), output " << dir;
   out.log(head.str());
+  for (const std::string &note : rs.notes) out.log("note: " + note);
   if (cfg.tank_motion.enabled) out.log("tank motion " + cfg.tank_motion.description + " (solved in the tank frame)");
   for (const auto &zone : cfg.relaxation) out.log(zone.description);
   if (resumed)

@@ -212,6 +212,7 @@ int main(int argc, char **argv)
       if (*check)
         {
           std::cout << cf.describe();
+          for (const std::string &note : cf.settings().notes) std::cout << "note: " << note << '\n';
           std::cout << "ok: " << path << " is a valid case\n";
           return 0;
         }

@@ -54,12 +54,12 @@ WaveTheoryEntries read_wave_theory_entries(dealii::ParameterHandler &prm);
 /// Declarations and reader of the SPH solver's sections (sph_case.cc).
 void declare_sph_parameters(dealii::ParameterHandler &prm);
 sph::SphConfig read_sph_config(dealii::ParameterHandler &prm, const std::string &file,
-                               const RunSettings &settings);
+                               RunSettings &settings);
 
 /// Declarations and reader of the FNPT solver's sections (fnpt_case.cc).
 void declare_fnpt_parameters(dealii::ParameterHandler &prm);
 fnpt::FnptConfig read_fnpt_config(dealii::ParameterHandler &prm, const std::string &file,
-                                  const RunSettings &settings);
+                                  RunSettings &settings);
 
 /// What the program knows about one solver: how to declare and read its case-file sections
 /// (the reader does every physical consistency check and refuses bad input with InputError),
@@ -69,7 +69,7 @@ struct SolverHooks
   const char *name;
   const char *description;
   void (*declare)(dealii::ParameterHandler &prm);
-  std::any (*read)(dealii::ParameterHandler &prm, const std::string &file, const RunSettings &settings);
+  std::any (*read)(dealii::ParameterHandler &prm, const std::string &file, RunSettings &settings);
   std::string (*derived)(const std::any &config);
 };
 const std::vector<SolverHooks> &solver_hooks();

@@ -42,6 +42,7 @@ nlohmann::json run_record(const CaseFile &cf)
   run["status"] = "running";
   run["message"] = "";
   run["parameters"] = cf.parameters_json();
+  run["notes"] = rs.notes;
   return run;
 }
 

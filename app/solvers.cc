@@ -9,7 +9,7 @@ namespace hyflume::app {
 namespace internal {
 
 namespace {
-std::any read_sph(dealii::ParameterHandler &prm, const std::string &file, const RunSettings &s)
+std::any read_sph(dealii::ParameterHandler &prm, const std::string &file, RunSettings &s)
 {
   return read_sph_config(prm, file, s);
 }
@@ -23,7 +23,7 @@ std::string sph_derived(const std::any &config)
      << ", CFL = " << c.effective_cfl();
   return os.str();
 }
-std::any read_fnpt(dealii::ParameterHandler &prm, const std::string &file, const RunSettings &s)
+std::any read_fnpt(dealii::ParameterHandler &prm, const std::string &file, RunSettings &s)
 {
   return read_fnpt_config(prm, file, s);
 }

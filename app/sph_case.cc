@@ -246,7 +246,7 @@ std::map<std::string, double> formula_constants(double g)
 
 } // namespace
 
-sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, const RunSettings &settings)
+sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, RunSettings &settings)
 {
   sph::SphConfig c;
   prm.enter_subsection("Physics");
@@ -416,9 +416,21 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, c
   };
   auto table = [&](const std::string &entry, const std::string &name) {
     if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
+    // Not a FIFO or a device, which would block the reading.
+    if (!std::filesystem::is_regular_file(resolve(name)))
+      refuse(file, entry, "is '" + name + "', which is not a file (taken relative to the case file's folder: " +
+                            resolve(name) + ")",
+             "a CSV file of numbers (t, value)");
     try
       {
-        return read_csv_table(resolve(name));
+        CsvTable t = read_csv_table(resolve(name));
+        // The motion holds its first row before the series starts and its last after it ends.
+        const double t0 = t.columns[0].front(), t1 = t.columns[0].back();
+        if (t0 > 0 || t1 < settings.end_time)
+          settings.notes.push_back(entry + " '" + name + "' covers t = " + str(t0) + " to " + str(t1) +
+                                   " s of the run's 0 to " + str(settings.end_time) +
+                                   " s; outside that the motion holds its first or last row");
+        return t;
       }
     catch (const std::exception &e)
       {

@@ -150,6 +150,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
        << ps.n_fluid << " fluid + " << ps.n_wall << " wall particles, c0 = " << cfg.sound_speed
        << " m/s, h = " << cfg.smoothing_length() << " m, " << threads << " thread(s), output " << dir;
   out.log(head.str());
+  for (const std::string &note : rs.notes) out.log("note: " + note);
   if (cfg.shifting && cfg.shifting_in_continuity && !cfg.shifts_in_continuity())
     out.log(std::string("note: the continuity equation does not see the particle shifts (SPH/Shifting in "
                         "continuity needs the symplectic integrator and Delta > 0; here ") +

@@ -116,6 +116,14 @@ add_test(NAME cli.fnpt_output_failure_stops_the_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_failure.sh $<TARGET_FILE:hyflume>
                  ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm)
 set_tests_properties(cli.output_failure_stops_the_run cli.fnpt_output_failure_stops_the_run PROPERTIES LABELS "cli")
+# A time series that ends before the run does is valid, and `check` says what the motion does then.
+add_test(NAME cli.check_notes_a_short_time_series
+         COMMAND $<TARGET_FILE:hyflume> check ${GOOD_CASE} --set "Tank motion/Type=time_series"
+                 --set "Tank motion/Time series quantity=horizontal"
+                 --set "Tank motion/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/good/short_motion.csv")
+set_tests_properties(cli.check_notes_a_short_time_series PROPERTIES
+  PASS_REGULAR_EXPRESSION "note: Tank motion/Time series file '[^']*short_motion.csv' covers t = 0 to 1 s of the run's 0 to 5 s; outside that the motion holds its first or last row.*ok: "
+  LABELS "cli")
 # Each --set takes one value: the case may come after the options.
 add_test(NAME cli.set_before_the_case
          COMMAND $<TARGET_FILE:hyflume> check --set "Time/End time=2" --set "Time/Probe interval=0.02" ${GOOD_CASE})
