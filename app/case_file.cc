@@ -270,15 +270,29 @@ std::map<std::string, DeclaredSection> declared_sections(const nlohmann::ordered
   return out;
 }
 
-/// The message for a case file that deal.II's ParameterHandler refused (`raw`: deal.II's own
-/// text). The file is read again line by line, the way ParameterHandler::parse_input and
-/// scan_line of deal.II 9.4 read it (each line trimmed; a trailing backslash joins the next line
-/// to it with nothing between, before comments are cut; then '#' comments cut, tabs made spaces;
-/// the keywords subsection/SUBSECTION, set/SET, end/END, include/INCLUDE), and the first line at
-/// fault is described with the file, the line, the entry's whole path, its pattern, and for a
-/// misspelt name the nearest declared one and the names allowed there. `prm` (null: the solver
-/// is not known yet, the structure alone is checked) holds the declarations; values are tried on
-/// it, which does not matter since the file is refused. Returns `raw` if no line is found at fault.
+/// The handler's declarations and values as deal.II's JSON tree (entries by section, each with
+/// "value", "default_value", "documentation" and "pattern_description").
+nlohmann::ordered_json parameter_tree(const ParameterHandler &prm)
+{
+  std::ostringstream js;
+  prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
+  return nlohmann::ordered_json::parse(js.str());
+}
+
+/// Whether a logical prm line starts with a keyword, which deal.II takes in lower or upper case.
+bool starts_with_keyword(const std::string &line, const char *lower, const char *upper)
+{
+  return line.rfind(lower, 0) == 0 || line.rfind(upper, 0) == 0;
+}
+
+/// Whether deal.II reads the file as prm text (it reads .json and .xml files as such).
+bool read_as_prm(const std::string &path)
+{
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  return extension != ".json" && extension != ".xml";
+}
+
 /// Calls scan(line, number) for each logical line of a .prm file as deal.II's ParameterHandler
 /// reads it: each physical line trimmed (a CRLF file's CR too), one ending in a backslash joined
 /// with the next with nothing in between, numbered by its first physical line (but one continued
@@ -312,15 +326,22 @@ std::string for_each_prm_line(const std::string &path, Scan &&scan)
   return {};
 }
 
+/// The message for a case file that deal.II's ParameterHandler refused (`raw`: deal.II's own
+/// text). The file is read again line by line, the way ParameterHandler::parse_input and
+/// scan_line of deal.II 9.4 read it (each line trimmed; a trailing backslash joins the next line
+/// to it with nothing between, before comments are cut; then '#' comments cut, tabs made spaces;
+/// the keywords subsection/SUBSECTION, set/SET, end/END, include/INCLUDE), and the first line at
+/// fault is described with the file, the line, the entry's whole path, its pattern, and for a
+/// misspelt name the nearest declared one and the names allowed there. `prm` (null: the solver
+/// is not known yet, the structure alone is checked) holds the declarations; values are tried on
+/// it, which does not matter since the file is refused. Returns `raw` if no line is found at fault.
 std::string case_file_error(const std::string &path, ParameterHandler *prm, const std::string &solver,
                             const std::string &raw)
 {
   std::map<std::string, DeclaredSection> declared;
   if (prm)
     {
-      std::ostringstream js;
-      prm->print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-      declared = declared_sections(nlohmann::ordered_json::parse(js.str()));
+      declared = declared_sections(parameter_tree(*prm));
     }
   auto join = [](const std::vector<std::string> &v, const std::string &sep) {
     std::string out;
@@ -328,9 +349,6 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
     return out;
   };
   using internal::trim;
-  auto starts = [](const std::string &t, const char *lower, const char *upper) {
-    return t.rfind(lower, 0) == 0 || t.rfind(upper, 0) == 0;
-  };
   std::vector<std::string> stack;
   std::vector<int> opened_at;
   const std::string in_solver = prm ? " for solver " + solver : std::string();
@@ -344,7 +362,7 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
     const std::string section = join(stack, "/");
     const DeclaredSection &here = declared[section];
     const std::string scope = section.empty() ? "at the top" : "in " + section;
-    if (starts(line, "subsection ", "SUBSECTION "))
+    if (starts_with_keyword(line, "subsection ", "SUBSECTION "))
       {
         const std::string name = trim(line.substr(11));
         // deal.II enters any declared node of that name, an entry's too.
@@ -356,14 +374,14 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
         stack.push_back(name);
         opened_at.push_back(number);
       }
-    else if (starts(line, "end", "END"))
+    else if (starts_with_keyword(line, "end", "END"))
       {
         if (!trim(line.substr(3)).empty()) return where + "'" + line + "': nothing may follow 'end' on its line";
         if (stack.empty()) return where + "'end' closes no subsection";
         stack.pop_back();
         opened_at.pop_back();
       }
-    else if (starts(line, "set ", "SET "))
+    else if (starts_with_keyword(line, "set ", "SET "))
       {
         const std::string rest = line.substr(4);
         const auto eq = rest.find('=');
@@ -394,16 +412,14 @@ std::string case_file_error(const std::string &path, ParameterHandler *prm, cons
                    (p == here.pattern.end() ? "see `hyflume doc --solver " + solver + "`" : p->second);
           }
       }
-    else if (starts(line, "include ", "INCLUDE "))
+    else if (starts_with_keyword(line, "include ", "INCLUDE "))
       return raw; // an included file: deal.II's own message, which names it
     else
       return where + "'" + line + "' is neither 'subsection NAME', 'set NAME = VALUE' nor 'end'";
     return {};
   };
   // deal.II reads .json and .xml files as such: its message stands.
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (extension != ".prm") return raw;
+  if (!read_as_prm(path)) return raw;
   if (const std::string m = for_each_prm_line(path, scan); !m.empty()) return m;
   if (!stack.empty())
     return "case file '" + path + "': subsection '" + join(stack, "/") + "' opened on line " +
@@ -452,9 +468,7 @@ struct CaseTextScan
 /// Other faults of the syntax are left to deal.II's parser, and its messages (case_file_error).
 void check_case_text(const std::string &path, CaseTextScan &state)
 {
-  std::string extension = std::filesystem::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (extension == ".json" || extension == ".xml" || state.depth > 20) return; // read by deal.II as such
+  if (!read_as_prm(path) || state.depth > 20) return;
   {
     std::ifstream in(path, std::ios::binary);
     std::string first;
@@ -462,9 +476,6 @@ void check_case_text(const std::string &path, CaseTextScan &state)
       throw InputError("case file '" + path + "', line 1: starts with a UTF-8 byte-order mark; allowed: "
                        "plain UTF-8 text without it (save the file without a BOM)");
   }
-  auto starts = [](const std::string &t, const char *lower, const char *upper) {
-    return t.rfind(lower, 0) == 0 || t.rfind(upper, 0) == 0;
-  };
   for_each_prm_line(path, [&](std::string line, int number) -> std::string {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     const std::string where = "case file '" + path + "', line " + std::to_string(number);
@@ -477,17 +488,17 @@ void check_case_text(const std::string &path, CaseTextScan &state)
       }
     std::replace(line.begin(), line.end(), '\t', ' ');
     line = internal::trim(line);
-    if (starts(line, "subsection ", "SUBSECTION "))
+    if (starts_with_keyword(line, "subsection ", "SUBSECTION "))
       state.sections.push_back(internal::trim(line.substr(11)));
-    else if (starts(line, "end", "END") && !state.sections.empty())
+    else if (starts_with_keyword(line, "end", "END") && !state.sections.empty())
       state.sections.pop_back();
-    else if (starts(line, "include ", "INCLUDE "))
+    else if (starts_with_keyword(line, "include ", "INCLUDE "))
       {
         ++state.depth;
         check_case_text(internal::trim(line.substr(8)), state);
         --state.depth;
       }
-    else if (starts(line, "set ", "SET "))
+    else if (starts_with_keyword(line, "set ", "SET "))
       {
         std::string entry;
         for (const auto &sec : state.sections) entry += sec + "/";
@@ -625,9 +636,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
   // Overrides from the command line: check the entry exists before setting it (entering an
   // undeclared subsection would silently create it).
   {
-    std::ostringstream js;
-    prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-    const auto tree = nlohmann::ordered_json::parse(js.str());
+    const auto tree = parameter_tree(prm);
     std::vector<std::pair<std::string, nlohmann::ordered_json>> entries;
     collect_entries(tree, "", entries);
     for (const Override &o : overrides)
@@ -666,11 +675,9 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
       }
   }
 
-  {
-    std::ostringstream js;
-    prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-    check_number_range(path, nlohmann::ordered_json::parse(js.str()));
-  }
+  // The resolved values (the readers below only read them): checked here, recorded for run.json.
+  d.tree = parameter_tree(prm);
+  check_number_range(path, d.tree);
 
   RunSettings &s = d.settings;
   s.solver = solver;
@@ -709,10 +716,6 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
 
   d.config = hooks->read(prm, path, s);
   d.derived = hooks->derived(d.config);
-
-  std::ostringstream js;
-  prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-  d.tree = nlohmann::ordered_json::parse(js.str());
   return cf;
 }
 
@@ -773,9 +776,7 @@ std::string CaseFile::reference_markdown(const std::string &solver)
   ParameterHandler prm;
   declare_common(prm);
   hooks->declare(prm);
-  std::ostringstream js;
-  prm.print_parameters(js, ParameterHandler::OutputStyle(ParameterHandler::JSON | ParameterHandler::KeepDeclarationOrder));
-  const auto tree = nlohmann::ordered_json::parse(js.str());
+  const auto tree = parameter_tree(prm);
   std::vector<std::pair<std::string, nlohmann::ordered_json>> entries;
   collect_entries(tree, "", entries);
   std::ostringstream os;
