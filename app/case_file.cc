@@ -83,6 +83,22 @@ std::function<double(double)> formula(const std::string &file, const std::string
   return [f](double a) { return f->value(dealii::Point<1>(a)); };
 }
 
+std::function<double(double)> time_formula(const std::string &file, const std::string &entry, const std::string &text,
+                                           double gravity, double end_time)
+{
+  auto f = formula(file, entry, text, "t", {{"pi", M_PI}, {"g", gravity}}, 0.0);
+  // A motion must stay finite over the whole run ('sqrt(0.5 - t)' is not past t = 0.5 s): found
+  // here, it names the entry; found by the run, it would be a NaN in the state.
+  for (int k = 1; k <= 1000; ++k)
+    {
+      const double t = end_time * k / 1000;
+      if (!std::isfinite(f(t)))
+        refuse(file, entry, "'" + text + "' is not finite at t = " + str(t) + " s, within the run",
+               "a formula in t that is finite from 0 to Time/End time");
+    }
+  return f;
+}
+
 
 void declare_wave_theory_entries(dealii::ParameterHandler &prm)
 {

@@ -4,6 +4,7 @@
 #include "app/parameters_internal.h"
 
 #include "fnpt/config.h"
+#include "fnpt/wavemaker.h"
 #include "waves/analytic_waves.h"
 #include "waves/dispersion.h"
 #include "waves/wavemaker.h"
@@ -357,7 +358,6 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
     }
 
   // --- tank motion ----------------------------------------------------------------------------
-  const std::map<std::string, double> t_constants = {{"pi", M_PI}, {"g", c.gravity}};
   auto &tm = c.tank_motion;
   if (motion_type == "sinusoidal")
     {
@@ -374,7 +374,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
     }
   else if (motion_type == "formula")
     {
-      auto x = formula(file, "Geometry/Tank motion/Position", motion_formula, "t", t_constants, 0.0);
+      auto x = time_formula(file, "Geometry/Tank motion/Position", motion_formula, c.gravity, settings.end_time);
       tm.enabled = true;
       tm.position = x;
       const double d = 1e-4;
@@ -396,8 +396,15 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                "0 <= hinge height < depth");
       if (wm.geometry == PaddleGeometry::moving && wm.type != WavemakerType::piston)
         refuse(file, "Wavemaker/Geometry", "is moving for a flap", "mean_position (the moving geometry is for a piston)");
-      if (wm.geometry == PaddleGeometry::moving && wm.mapping_length > L)
-        refuse(file, "Wavemaker/Mapping length", "is " + str(wm.mapping_length) + " m, longer than the flume", "0 < L_m <= Length");
+      if (wm.geometry == PaddleGeometry::moving)
+        {
+          const bool given = wm.mapping_length > 0;
+          if (!given) wm.mapping_length = 4 * d0;
+          if (wm.mapping_length > L)
+            refuse(file, "Wavemaker/Mapping length", "is " + str(wm.mapping_length) + " m" +
+                                                       (given ? "" : " (0: 4 x the depth at the paddle)") + ", longer than the flume",
+                   "0 < L_m <= Length");
+        }
       switch (wm.signal)
         {
         case PaddleSignal::regular:
@@ -446,7 +453,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
           }
           break;
         case PaddleSignal::formula:
-          wm.formula = formula(file, "Wavemaker/Motion", wm_formula, "t", t_constants, 0.0);
+          wm.formula = time_formula(file, "Wavemaker/Motion", wm_formula, c.gravity, settings.end_time);
           wm.formula_text = wm_formula;
           if (std::abs(wm.formula(0.0)) > 1e-12)
             refuse(file, "Wavemaker/Motion", "gives X(0) = " + str(wm.formula(0.0)) + " m",
@@ -548,6 +555,31 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                                         " s, from FNPT/Time stepping/Steps per period and the stability bound)",
              "an end time of at least one time step");
     }
+  // --- the paddle over the whole run -------------------------------------------------------
+  // Sampled at every time step (at most 200 000 samples): the displacement must stay finite, and
+  // on the moving geometry below 0.8 L_m, where the columns x' = x + X (1 - x/L_m) would fold
+  // against the ones behind (FlumeMesh::set_paddle). Found here, it names the entry; found by the
+  // run, it would stop it mid-way.
+  if (wm.type != WavemakerType::none)
+    {
+      const auto paddle = make_paddle_motion(wm, d0, c.gravity);
+      const std::size_t n = static_cast<std::size_t>(std::min(2e5, std::ceil(c.end_time / c.time_step)));
+      double x_max = 0, t_max = 0;
+      for (std::size_t k = 0; k <= n; ++k)
+        {
+          const double t = c.end_time * double(k) / double(n), x = paddle->position(t);
+          if (!std::isfinite(x))
+            refuse(file, "Wavemaker/Signal", "gives a paddle displacement " + str(x) + " m at t = " + str(t) + " s",
+                   "a motion that is finite from 0 to Time/End time");
+          if (x > x_max) x_max = x, t_max = t;
+        }
+      if (wm.geometry == PaddleGeometry::moving && x_max >= 0.8 * wm.mapping_length)
+        refuse(file, "Wavemaker/Mapping length",
+               "is " + str(wm.mapping_length) + " m, but the paddle reaches X = " + str(x_max) + " m at t = " + str(t_max) +
+                 " s, beyond 0.8 L_m (the mesh columns would fold)",
+               "L_m > X_max / 0.8 = " + str(x_max / 0.8) + " m, up to Geometry/Length (0: 4 x the depth at the paddle)");
+    }
+
   if (c.filter_interval > 0 && c.fe_degree > 2)
     refuse(file, "FNPT/Time stepping/Filter interval", "is " + str(c.filter_interval) + " with element degree " + str(c.fe_degree),
            "0 for degree 3 and 4 (their surface nodes are not equispaced; the 5-point filter assumes they are)");

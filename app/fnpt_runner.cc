@@ -84,24 +84,13 @@ fnpt::MonitorReport monitor_step(fnpt::BreakingMonitor &mon, const fnpt::Numeric
   return mon.update(s);
 }
 
-} // namespace
-
-int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
+/// The tank of a case at t = 0, as `run` starts from it and `check` verifies it: refused as bad
+/// input (InputError) where it cannot be built or its time step is above the stability limit of
+/// its mesh, before any output is written. `lambda_max`: the largest eigenvalue of the discrete
+/// DtN operator; `omega_max_dt`: sqrt(g lambda_max) dt.
+std::unique_ptr<fnpt::NumericalWaveTank> build_tank(const CaseFile &cf, double &lambda_max, double &omega_max_dt)
 {
-  // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
-  // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
-  if (opt.threads > 0) fnpt::set_thread_limit(opt.threads);
-  const RunSettings &rs = cf.settings();
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
-
-  // Under mpirun the serial UMFPACK cannot run (OpenMPI and MPICH/PMI set these).
-  for (const char *v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-    if (const char *n = std::getenv(v); n && std::atoi(n) > 1 &&
-        (cfg.linear_solver == fnpt::LinearSolverType::umfpack || cfg.linear_solver == fnpt::LinearSolverType::cholmod))
-      throw InputError("case file '" + cf.path() + "': entry 'FNPT/Mesh/Linear solver' is a serial solver in a run on " +
-                       std::string(n) + " MPI ranks; allowed with mpirun: mumps or amg");
-
-  // Set-up first: a refused set-up leaves no output folder behind.
   std::unique_ptr<fnpt::NumericalWaveTank> tank;
   try
     {
@@ -119,7 +108,6 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator.
   // Its power iteration evaluates the rates, which fail on a set-up that cannot run (a motion of
   // 1e160 m): part of the set-up, so refused as bad input.
-  double lambda_max = 0;
   try
     {
       lambda_max = tank->max_dtn_eigenvalue();
@@ -128,7 +116,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     {
       throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
     }
-  const double omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
+  omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
   const bool abm4 = cfg.integrator == fnpt::TimeIntegrator::abm4;
   const double omega_dt_bound = fnpt::stable_omega_dt(cfg.integrator);
   if (omega_max_dt > omega_dt_bound)
@@ -136,6 +124,39 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                      num(tank->time_step()) + " s, above the " + (abm4 ? "ABM4" : "RK4") +
                      " stability limit of this mesh (omega_max dt = " + num(omega_max_dt) + "); allowed: dt <= " +
                      num(omega_dt_bound / std::sqrt(cfg.gravity * lambda_max)) + " s");
+  return tank;
+}
+
+} // namespace
+
+std::string check_fnpt_setup(const CaseFile &cf)
+{
+  double lambda_max = 0, omega_max_dt = 0;
+  const auto tank = build_tank(cf, lambda_max, omega_max_dt);
+  return "initial state: built, " + std::to_string(tank->n_dofs()) + " unknowns, " +
+         std::to_string(tank->n_surface_nodes()) + " surface nodes, time step " + num(tank->time_step()) +
+         " s, omega_max dt = " + num(omega_max_dt) + " (stable up to " +
+         num(fnpt::stable_omega_dt(tank->config().integrator)) + ")";
+}
+
+int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
+{
+  // Threads of the stiffness assembly and of deal.II's vector and matrix operations (TBB); the
+  // default is all cores (or DEAL_II_NUM_THREADS), as --threads is for the SPH solver.
+  if (opt.threads > 0) fnpt::set_thread_limit(opt.threads);
+  const RunSettings &rs = cf.settings();
+  const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
+
+  // Under mpirun the serial UMFPACK cannot run (OpenMPI and MPICH/PMI set these).
+  for (const char *v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char *n = std::getenv(v); n && std::atoi(n) > 1 &&
+        (cfg.linear_solver == fnpt::LinearSolverType::umfpack || cfg.linear_solver == fnpt::LinearSolverType::cholmod))
+      throw InputError("case file '" + cf.path() + "': entry 'FNPT/Mesh/Linear solver' is a serial solver in a run on " +
+                       std::string(n) + " MPI ranks; allowed with mpirun: mumps or amg");
+
+  // Set-up first: a refused set-up leaves no output folder behind.
+  double lambda_max = 0, omega_max_dt = 0;
+  std::unique_ptr<fnpt::NumericalWaveTank> tank = build_tank(cf, lambda_max, omega_max_dt);
 
   // Every MPI rank runs the same replicated surface and writes the same files: rank 0 writes them
   // to the output folder, the others to a scratch folder removed at the end.

@@ -10,5 +10,8 @@ namespace hyflume::app {
 /// Returns the process exit code: 0 done, 3 numerical failure or predicted breaking (where and
 /// when are in run.json). Throws InputError (exit 2) for set-ups refused before the computation.
 int run_fnpt_case(const CaseFile &cf, const RunOptions &options);
+/// Builds the tank as `run` does (refused with InputError where `run` would refuse it) and returns
+/// the line `hyflume check` prints about it.
+std::string check_fnpt_setup(const CaseFile &cf);
 
 } // namespace hyflume::app

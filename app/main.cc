@@ -213,6 +213,8 @@ int main(int argc, char **argv)
         {
           std::cout << cf.describe();
           for (const std::string &note : cf.settings().notes) std::cout << "note: " << note << '\n';
+          // The initial state too, so that a case `check` calls valid is not refused by `run`.
+          std::cout << check_case_setup(cf) << '\n';
           std::cout << "ok: " << path << " is a valid case\n";
           return 0;
         }

@@ -39,6 +39,10 @@ std::vector<std::string> split(const std::string &s, char sep);
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
                                       const std::string &variable, const std::map<std::string, double> &constants,
                                       double probe_value);
+/// A formula of time t (constants pi, g) that drives a motion: refused as `formula` does, and also
+/// where it is not finite at any of 1000 instants over (0, end_time].
+std::function<double(double)> time_formula(const std::string &file, const std::string &entry, const std::string &text,
+                                           double gravity, double end_time);
 
 /// The entries of the Wavemaker section that both solvers share and that choose the wave theory:
 /// Order, Second-order theory, Solitary theory (declared and read in case_file.cc).

@@ -12,4 +12,12 @@ int run_case(const CaseFile &cf, const RunOptions &options)
   throw InputError("case file '" + cf.path() + "': solver '" + solver + "' cannot run in this build");
 }
 
+std::string check_case_setup(const CaseFile &cf)
+{
+  const std::string &solver = cf.settings().solver;
+  if (solver == "sph") return check_sph_setup(cf);
+  if (solver == "fnpt") return check_fnpt_setup(cf);
+  throw InputError("case file '" + cf.path() + "': solver '" + solver + "' cannot run in this build");
+}
+
 } // namespace hyflume::app

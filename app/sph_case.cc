@@ -55,7 +55,8 @@ void declare_sph_parameters(ParameterHandler &prm)
   declare(prm, "Kernel", "wendland_c2", Patterns::Selection("wendland_c2|cubic_spline|gaussian"), "-",
           "Smoothing kernel (thesis §3.9).");
   declare(prm, "Sound speed", "0", Patterns::Double(0), "m/s",
-          "Numerical sound speed c0; 0: Sound speed factor x sqrt(g H_fluid), H_fluid the highest fluid level.");
+          "Numerical sound speed c0, at least sqrt(g H_fluid); 0: Sound speed factor x sqrt(g H_fluid), H_fluid "
+          "the highest fluid level.");
   declare(prm, "Sound speed factor", "10", Patterns::Double(1), "-",
           "c0 / sqrt(g H_fluid) when Sound speed = 0 (thesis eq. 3.31: about ten times the flow speed).");
   declare(prm, "Tait exponent", "7", Patterns::Double(1, 10), "-", "gamma of the Tait equation of state (thesis eq. 3.30).");
@@ -402,17 +403,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
     return std::filesystem::path(p).is_absolute() || case_dir.empty() ? p : case_dir + "/" + p;
   };
   auto time_formula = [&](const std::string &entry, const std::string &expr) {
-    auto f = formula(file, entry, expr, "t", formula_constants(c.gravity), 0.0);
-    // A motion must stay finite over the whole run ('sqrt(0.5 - t)' is not past t = 0.5 s): found
-    // here, it names the entry; found by the run, it would be a NaN in the particle state.
-    for (int k = 1; k <= 1000; ++k)
-      {
-        const double t = settings.end_time * k / 1000;
-        if (!std::isfinite(f(t)))
-          refuse(file, entry, "'" + expr + "' is not finite at t = " + str(t) + " s, within the run",
-                 "a formula in t that is finite from 0 to Time/End time");
-      }
-    return f;
+    return internal::time_formula(file, entry, expr, c.gravity, settings.end_time);
   };
   auto table = [&](const std::string &entry, const std::string &name) {
     if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
@@ -764,7 +755,16 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
                "a formula that is > 0 somewhere in Geometry/Fluid/Blocks");
     }
   if (c0 > 0)
-    c.sound_speed = c0;
+    {
+      // Below the long-wave speed sqrt(g H) the Tait density of the still water alone departs from
+      // rho0 by order one ((rho/rho0)^7 = 1 + 7 g H / c0^2): not weakly compressible (thesis eq. 3.31
+      // takes ten times the flow speed). The same floor as Sound speed factor >= 1.
+      const double long_wave_speed = std::sqrt(c.gravity * fluid_top);
+      if (c0 < long_wave_speed)
+        refuse(file, "SPH/Sound speed", "is " + str(c0) + " m/s, below sqrt(g H_fluid) = " + str(long_wave_speed) + " m/s",
+               "0 (derived from Sound speed factor) or at least sqrt(g H_fluid); about 10 sqrt(g H_fluid) is usual");
+      c.sound_speed = c0;
+    }
   else
     {
       c.sound_speed = c0_factor * std::sqrt(c.gravity * fluid_top);

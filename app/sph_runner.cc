@@ -48,44 +48,53 @@ ParticleSnapshot snapshot(const sph::Simulation &sim)
   return s;
 }
 
-} // namespace
-
-int run_sph_case(const CaseFile &cf, const RunOptions &opt)
+/// The particle count before anything is allocated: the fluid lattice of the blocks (an upper
+/// bound where a Fluid/Region cuts them) and the wall layers around the tank (and over it with a
+/// lid). A run measures about 1.1 kB per particle at its peak (docs/performance.md, "peak memory
+/// per particle").
+struct MemoryEstimate
 {
-  const RunSettings &rs = cf.settings();
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  const int threads = omp_get_max_threads();
+  double particles = 0, bytes = 0, memory = 0; // memory: this machine's physical memory (0: unknown)
+  bool fits() const { return particles <= 4e9 && !(memory > 0 && bytes > memory); }
+};
 
-  // The particle count before anything is allocated: the fluid lattice of the blocks (an upper
-  // bound where a Fluid/Region cuts them) and the wall layers around the tank (and over it with a
-  // lid). A run measures about 1.1 kB per particle at its peak (docs/performance.md, "peak memory
-  // per particle"): a spacing far too fine for this machine is refused here, not after minutes of
-  // swapping. (`check` does not: a case may be prepared for a bigger machine.)
-  {
-    const sph::SphConfig &c = cf.sph();
-    double fluid_area = 0;
-    for (const auto &b : c.fluid_blocks) fluid_area += (b.x1 - b.x0) * (b.z1 - b.z0);
-    const double layers = c.layers(), dp = c.dp;
-    const double ring = 2 * (c.tank_height + layers * dp) + (c.tank_closed_top ? 2 : 1) * (c.tank_length + 2 * layers * dp);
-    const double particles = fluid_area / (dp * dp) + layers * ring / dp, bytes = 1100.0 * particles;
-    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-    if (particles > 4e9 || (memory > 0 && bytes > memory))
-      {
-        std::ostringstream msg;
-        msg.precision(3);
-        msg << "case file '" << cf.path() << "': entry 'SPH/Particle spacing' is " << dp
-            << " m: the fluid blocks and the tank walls then take about " << particles << " particles, which need about "
-            << bytes / (1 << 30) << " GiB; this machine has " << memory / (1 << 30)
-            << " GiB; allowed: a spacing whose particles fit in memory (about 1.1 kB each, at most 4e9 particles)";
-        throw InputError(msg.str());
-      }
-  }
+MemoryEstimate estimate_memory(const sph::SphConfig &c)
+{
+  MemoryEstimate e;
+  double fluid_area = 0;
+  for (const auto &b : c.fluid_blocks) fluid_area += (b.x1 - b.x0) * (b.z1 - b.z0);
+  const double layers = c.layers(), dp = c.dp;
+  const double ring = 2 * (c.tank_height + layers * dp) + (c.tank_closed_top ? 2 : 1) * (c.tank_length + 2 * layers * dp);
+  e.particles = fluid_area / (dp * dp) + layers * ring / dp;
+  e.bytes = 1100.0 * e.particles;
+  e.memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  return e;
+}
 
-  // Set-up first: a refused set-up leaves no output folder behind.
-  std::unique_ptr<sph::Simulation> sim;
+/// "is DP m: the fluid blocks and the tank walls then take ..."
+std::string describe_memory(const MemoryEstimate &e, double dp)
+{
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "is " << dp << " m: the fluid blocks and the tank walls then take about " << e.particles
+      << " particles, which need about " << e.bytes / (1 << 30) << " GiB; this machine has " << e.memory / (1 << 30)
+      << " GiB";
+  return msg.str();
+}
+
+/// The initial state of a case, as `run` starts from it and `check` verifies it: refused as bad
+/// input (InputError) where it cannot be built, before any output is written. A spacing far too
+/// fine for this machine is refused before the particles are allocated, not after minutes of
+/// swapping.
+std::unique_ptr<sph::Simulation> build_simulation(const CaseFile &cf)
+{
+  const MemoryEstimate need = estimate_memory(cf.sph());
+  if (!need.fits())
+    throw InputError("case file '" + cf.path() + "': entry 'SPH/Particle spacing' " + describe_memory(need, cf.sph().dp) +
+                     "; allowed: a spacing whose particles fit in memory (about 1.1 kB each, at most 4e9 particles)");
   try
     {
-      sim = std::make_unique<sph::Simulation>(cf.sph());
+      return std::make_unique<sph::Simulation>(cf.sph());
     }
   catch (const std::invalid_argument &e)
     {
@@ -95,6 +104,33 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
     {
       throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
     }
+}
+
+} // namespace
+
+std::string check_sph_setup(const CaseFile &cf)
+{
+  // `check` does not refuse a case too big for this machine: it may be prepared for a bigger one.
+  const MemoryEstimate need = estimate_memory(cf.sph());
+  if (!need.fits())
+    return "note: the initial state was not built: SPH/Particle spacing " + describe_memory(need, cf.sph().dp) +
+           " (`run` refuses it on this machine)";
+  const auto sim = build_simulation(cf);
+  const auto &ps = sim->particles();
+  std::ostringstream os;
+  os.precision(4);
+  os << "initial state: built, " << ps.n_fluid << " fluid + " << ps.n_wall << " wall particles, c0 = "
+     << sim->config().sound_speed << " m/s, h = " << sim->config().smoothing_length() << " m";
+  return os.str();
+}
+
+int run_sph_case(const CaseFile &cf, const RunOptions &opt)
+{
+  const RunSettings &rs = cf.settings();
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  const int threads = omp_get_max_threads();
+
+  std::unique_ptr<sph::Simulation> sim = build_simulation(cf);
 
   const std::string dir = !opt.output_directory.empty() ? opt.output_directory
                           : !rs.output_directory.empty() ? rs.output_directory

@@ -109,6 +109,27 @@ hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequ
 hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm
                 --set "Physics/Gravity=0")
 hyflume_refuses(reference_zero_length "LinearSloshingTank" reference sloshing --length 0)
+hyflume_refuses(sound_speed_below_long_wave_speed "entry 'SPH/Sound speed' is 1e-10 m/s, below sqrt(g H_fluid)" check ${GOOD_CASE}
+                --set "SPH/Sound speed=1e-10")
+set(FNPT_SOLITARY_CASE ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_solitary.prm)
+hyflume_refuses(fnpt_mapping_length_below_the_stroke "entry 'Wavemaker/Mapping length' is 0.5 m, but the paddle reaches X = 1.09"
+                check ${FNPT_SOLITARY_CASE} --set "Wavemaker/Mapping length=0.5")
+hyflume_refuses(fnpt_motion_formula_not_finite_in_the_run "'sqrt(1-t)-1' is not finite at t = 1.02 s" check ${FNPT_SOLITARY_CASE}
+                --set "Wavemaker/Signal=formula" --set "Wavemaker/Motion=sqrt(1-t)-1")
+# `check` builds the initial state as `run` does: the time-step limit of the mesh's own DtN
+# eigenvalue (above the reader's estimate) is refused by `check` too.
+hyflume_refuses(check_builds_the_fnpt_tank "above the RK4 stability limit of this mesh" check
+                ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_standing_wave.prm --set "FNPT/Time stepping/Time step=0.07")
+add_test(NAME cli.check_builds_the_initial_state COMMAND $<TARGET_FILE:hyflume> check ${GOOD_CASE})
+set_tests_properties(cli.check_builds_the_initial_state PROPERTIES
+  PASS_REGULAR_EXPRESSION "initial state: built, [0-9]+ fluid \\+ [0-9]+ wall particles.*ok: " LABELS "cli")
+# A case too big for this machine is valid (it may be meant for a bigger one): `check` says so
+# instead of building it; `run` refuses it (cli.refuses.particles_beyond_memory).
+add_test(NAME cli.check_notes_a_case_beyond_memory COMMAND $<TARGET_FILE:hyflume> check ${GOOD_CASE}
+         --set "SPH/Particle spacing=1e-5")
+set_tests_properties(cli.check_notes_a_case_beyond_memory PROPERTIES
+  PASS_REGULAR_EXPRESSION "note: the initial state was not built: SPH/Particle spacing is 1e-05 m: .* GiB; this machine has .*ok: "
+  LABELS "cli")
 # A run that cannot write its output stops with exit code 4 and says so in run.json.
 add_test(NAME cli.output_failure_stops_the_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/output_failure.sh $<TARGET_FILE:hyflume> ${GOOD_CASE})
