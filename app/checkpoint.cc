@@ -24,16 +24,41 @@ extern "C" void on_stop_signal(int sig) { stop_signal = sig; }
 
 // One-dimensional datasets of doubles, in two groups: "arrays" and "scalars" (one value each);
 // the texts are string attributes of the group "texts", the parameters and the version string
-// attributes of the file.
+// attributes of the file. Every dataset carries HDF5's Fletcher-32 checksum (a filter, so the
+// data is chunked: chunks of up to 2^20 values), which H5Dread verifies: a damaged checkpoint is
+// refused by --resume instead of resumed into a wrong state. The file's own metadata (object
+// headers) is checksummed too by the 1.8 file format and later (H5Pset_libver_bounds).
 void write_doubles(hid_t group, const std::string &name, const std::vector<double> &v, const std::string &file)
 {
-  const hsize_t n = v.size();
+  const hsize_t n = v.size(), chunk = std::min<hsize_t>(n, hsize_t(1) << 20);
   const hid_t space = H5Screate_simple(1, &n, nullptr);
-  const hid_t set = H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t properties = H5Pcreate(H5P_DATASET_CREATE);
+  // An empty dataset cannot be chunked: it has no data to check.
+  const bool filtered = n > 0 && H5Pset_chunk(properties, 1, &chunk) >= 0 && H5Pset_fletcher32(properties) >= 0;
+  const hid_t set = (n == 0 || filtered) ? H5Dcreate2(group, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                                                      properties, H5P_DEFAULT)
+                                         : -1;
   const bool ok = set >= 0 && H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
   if (set >= 0) H5Dclose(set);
+  H5Pclose(properties);
   H5Sclose(space);
   if (!ok) throw std::runtime_error("HDF5: cannot write the dataset " + name + " of " + file);
+}
+
+/// Whether a dataset was written with the Fletcher-32 checksum (checkpoints of hyflume before
+/// stop 29 were not).
+bool has_checksum(hid_t set)
+{
+  const hid_t properties = H5Dget_create_plist(set);
+  if (properties < 0) return false;
+  unsigned flags = 0;
+  size_t n_values = 0;
+  char name[64];
+  unsigned config = 0;
+  const bool found = H5Pget_filter_by_id2(properties, H5Z_FILTER_FLETCHER32, &flags, &n_values, nullptr, sizeof name,
+                                          name, &config) >= 0;
+  H5Pclose(properties);
+  return found;
 }
 
 void write_string_attribute(hid_t file, const std::string &name, const std::string &text, const std::string &path)
@@ -80,14 +105,23 @@ std::vector<std::pair<std::string, std::vector<double>>> read_group(hid_t file, 
       if (H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT) < 0)
         throw fail(std::string("cannot list the group '") + group_name + "'");
       const hid_t set = H5Dopen2(group, name, H5P_DEFAULT);
-      if (set < 0) throw fail(std::string("cannot open ") + group_name + "/" + name);
+      if (set < 0)
+        throw fail(std::string("cannot open ") + group_name + "/" + name +
+                   " (the file is damaged); resume from an intact copy or start the run afresh");
       const hid_t space = H5Dget_space(set);
       const hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
       std::vector<double> v(n > 0 ? static_cast<std::size_t>(n) : 0);
       const bool ok = n >= 0 && (n == 0 || H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0);
       if (space >= 0) H5Sclose(space);
+      if (!ok)
+        {
+          const bool checked = has_checksum(set);
+          H5Dclose(set);
+          throw fail(std::string("cannot read ") + group_name + "/" + name +
+                     (checked ? ": its data fails its checksum" : "") +
+                     " (the file is damaged or cut short); resume from an intact copy or start the run afresh");
+        }
       H5Dclose(set);
-      if (!ok) throw fail(std::string("cannot read ") + group_name + "/" + name);
       out.emplace_back(name, std::move(v));
     }
   H5Gclose(group);
@@ -174,7 +208,10 @@ void write_checkpoint(const std::string &directory, const Checkpoint &c)
 {
   const fs::path target = fs::path(directory) / checkpoint_file_name;
   const fs::path tmp = fs::path(directory) / (std::string(checkpoint_file_name) + ".tmp");
-  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(access, H5F_LIBVER_V18, H5F_LIBVER_LATEST); // checksummed object headers
+  const hid_t file = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+  H5Pclose(access);
   if (file < 0) throw std::runtime_error("HDF5: cannot create " + tmp.string());
   try
     {
@@ -222,11 +259,17 @@ Checkpoint read_checkpoint(const std::string &path)
   if (!fs::exists(path))
     throw InputError("no checkpoint '" + path + "' to resume from (a run writes one when its Time/Checkpoint interval is positive)");
   const QuietHdf5Errors quiet; // our messages, not HDF5's stack dump
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // Closing the file closes whatever a failed read left open in it (H5F_CLOSE_STRONG).
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fclose_degree(access, H5F_CLOSE_STRONG);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access);
+  H5Pclose(access);
   Checkpoint c;
   try
     {
-      if (file < 0) throw InputError("checkpoint '" + path + "' is not an HDF5 file");
+      if (file < 0)
+        throw InputError("checkpoint '" + path + "' is not an HDF5 file, or is damaged or cut short; resume from an "
+                         "intact copy or start the run afresh");
       c.arrays = read_group(file, "arrays", path);
       for (auto &[name, v] : read_group(file, "scalars", path))
         {
@@ -236,11 +279,17 @@ Checkpoint read_checkpoint(const std::string &path)
       c.texts = read_texts(file, path);
       c.parameters = read_string_attribute(file, "parameters", path);
       c.version = read_string_attribute(file, "version", path);
-      H5Fclose(file);
+      close_hdf5_file(file);
     }
   catch (...)
     {
-      if (file >= 0) H5Fclose(file);
+      // A damaged file leaves HDF5 unable to end cleanly (hdf5_left_unclean: the program ends by
+      // quick_exit, app/main.cc).
+      if (file >= 0)
+        {
+          close_hdf5_file(file);
+          hdf5_left_unclean = true;
+        }
       throw;
     }
   return c;

@@ -8,15 +8,18 @@
 
 namespace hyflume::app {
 
-/// Set when an HDF5 file could not be closed (its last data not written: a full disk). HDF5 keeps
-/// such a file in its tables and crashes in its exit handler flushing it again, so the program
-/// then ends with quick_exit (app/main.cc), even where the run went on (a checkpoint it logged).
-inline std::atomic<bool> hdf5_close_failed{false};
-/// H5Fclose, noting a failure in hdf5_close_failed.
+/// Set when HDF5 may not end cleanly, so that the program then ends with quick_exit (app/main.cc):
+/// - an HDF5 file could not be closed (its last data not written: a full disk); HDF5 keeps such a
+///   file in its tables and crashes in its exit handler flushing it again, even where the run
+///   went on (a checkpoint it logged);
+/// - a damaged file failed to read (a checkpoint with a corrupted object header): HDF5 1.10 then
+///   reports "infinite loop closing library" from its exit handler.
+inline std::atomic<bool> hdf5_left_unclean{false};
+/// H5Fclose, noting a failure in hdf5_left_unclean.
 inline herr_t close_hdf5_file(hid_t file)
 {
   const herr_t e = H5Fclose(file);
-  if (e < 0) hdf5_close_failed = true;
+  if (e < 0) hdf5_left_unclean = true;
   return e;
 }
 

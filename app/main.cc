@@ -66,11 +66,11 @@ std::vector<Override> parse_overrides(const std::vector<std::string> &sets)
 } // namespace
 
 namespace {
-/// Ends the program with `code` without the exit handlers, after a write failed. HDF5 (1.10)
-/// keeps a file whose close failed (a full disk) in its tables and crashes in its exit handler
-/// flushing it again; every file of the run is closed by then (MPI is finalised by its
+/// Ends the program with `code` without the exit handlers, after a write failed or a damaged
+/// checkpoint was read (hdf5_left_unclean, app/hdf5_quiet.h): HDF5 (1.10) would crash or loop in
+/// its exit handler. Every file of the run is closed by then (MPI is finalised by its
 /// at_quick_exit handler).
-[[noreturn]] void exit_after_output_failure(int code = 4)
+[[noreturn]] void exit_without_handlers(int code)
 {
   std::cout.flush();
   std::cerr.flush();
@@ -227,7 +227,7 @@ int main(int argc, char **argv)
       // The runner has logged the reason (a numerical failure, or breaking detected by the FNPT
       // tank); run.json holds it in "message".
       if (code == 3) std::cerr << "hyflume: the run stopped early (see the message in run.json)\n";
-      if (code == 4 || hyflume::app::hdf5_close_failed) exit_after_output_failure(code);
+      if (code == 4 || hyflume::app::hdf5_left_unclean) exit_without_handlers(code);
       return code;
     }
   catch (const InputError &e)
@@ -249,13 +249,14 @@ int main(int argc, char **argv)
             }
         }
       std::cerr << "hyflume: error: " << msg << std::endl;
+      if (hyflume::app::hdf5_left_unclean) exit_without_handlers(2); // a damaged checkpoint
       return 2;
     }
   catch (const OutputError &e)
     {
       // The run could not write its output (run.json keeps its last complete state).
       std::cerr << "hyflume: error: output failure: " << e.what() << std::endl;
-      exit_after_output_failure();
+      exit_without_handlers(4);
     }
   catch (const std::bad_alloc &)
     {

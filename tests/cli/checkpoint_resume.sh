@@ -5,7 +5,8 @@
 # checkpoint were added to its folder: probes.csv byte for byte the same as the one-go run's, the
 # same snapshot times; a run killed with SIGKILL and resumed; a spilled drop (gaps in the ids).
 # Then the refusals (exit code 2, nothing of the folder lost): a resumed run
-# with another parameter, with an end time not after the checkpoint, and without a checkpoint;
+# with another parameter, with an end time not after the checkpoint, without a checkpoint, and
+# from a damaged one;
 # a new run over a checkpoint (no --resume) is refused; without it, it removes the old snapshots.
 set -u
 hyflume="$1"; cases="$2"
@@ -103,6 +104,28 @@ expect_refused "\-\-out" --set "Time/End time=0.4" --resume
 mv "$work/split/probes.csv" "$work/probes.moved"
 expect_refused "probes.csv" --out "$work/split" --set "Time/End time=0.4" --resume
 mv "$work/probes.moved" "$work/split/probes.csv"
+# A damaged checkpoint is refused, not resumed into a wrong state: a flipped bit in a dataset's
+# data (HDF5's Fletcher-32 checksum), one in an object header (the checksum of the file format's
+# metadata), and a file cut short. Each message names the checkpoint and says it is damaged.
+cp "$work/split/checkpoint.h5" "$work/checkpoint.intact"
+for where in data header cut; do
+  /usr/bin/python3 - "$work/split/checkpoint.h5" "$where" <<'PY' || fail "cannot damage the checkpoint ($where)"
+import sys, h5py
+path, where = sys.argv[1], sys.argv[2]
+with h5py.File(path, "r") as f:
+    x = f["arrays/x"]
+    assert x.fletcher32, "arrays/x carries no checksum"
+    offset = {"data": x.id.get_chunk_info(0).byte_offset + 100, "header": h5py.h5o.get_info(x.id).addr + 20}.get(where)
+b = bytearray(open(path, "rb").read())
+if where == "cut":
+    b = b[: len(b) // 2]
+else:
+    b[offset] ^= 0x40
+open(path, "wb").write(b)
+PY
+  expect_refused "checkpoint '$work/split/checkpoint.h5'.*damaged" --out "$work/split" --set "Time/End time=0.4" --resume
+  cp "$work/checkpoint.intact" "$work/split/checkpoint.h5"
+done
 /usr/bin/python3 -c "import json; assert json.load(open('$work/split/run.json'))['status'] == 'ok'" \
   || fail "a refused resume rewrote run.json"
 [ ! -e "$work/none" ] || fail "a refused resume created its output folder"
