@@ -71,6 +71,35 @@ std::vector<double> probe_values(const fnpt::NumericalWaveTank &tank, const fnpt
 constexpr const char *steps_header =
     "t,volume,kinetic_energy,potential_energy,max_slope,x_max_slope,crest_ratio,x_crest,crest_speed,sawtooth,min_jacobian";
 
+/// The field snapshots: the quadrilateral patches of the mapped mesh, written with every snapshot.
+SnapshotLayout field_layout()
+{
+  using N = SnapshotLayout::Number;
+  SnapshotLayout l;
+  l.file_prefix = "fnpt_";
+  l.index_name = "fields.xdmf";
+  l.grid_name = "fnpt";
+  l.points = "nodes";
+  l.quadrilaterals = true;
+  l.fields = {{"phi", N::float64, 1}, {"phi_t", N::float64, 1}, {"velocity", N::float64, 3}, {"pressure", N::float64, 1}};
+  return l;
+}
+
+/// Writes the tank's fields (on a distributed mesh every rank takes part; rank 0 writes).
+void write_fields(SnapshotWriter &writer, const fnpt::NumericalWaveTank &tank)
+{
+  const fnpt::FieldSnapshot f = fnpt::field_snapshot(tank);
+  if (!f.complete) return;
+  SnapshotFrame s;
+  s.time = f.time;
+  s.points = f.n_nodes();
+  s.cells = f.n_cells();
+  s.xz = f.nodes.data();
+  s.quads = f.cells.data();
+  s.fields = {f.phi.data(), f.phi_t.data(), f.velocity.data(), f.pressure.data()};
+  writer.write(s);
+}
+
 fnpt::MonitorReport monitor_step(fnpt::BreakingMonitor &mon, const fnpt::NumericalWaveTank &tank)
 {
   fnpt::SurfaceView s;
@@ -231,7 +260,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
       out.set_echo(false);
       out.set_scratch(true);
     }
-  fnpt::FieldWriter fields(dir);
+  SnapshotWriter fields(dir, field_layout());
 
   nlohmann::json run = run_record(cf);
   run["derived"] = {{"time_step", tank->time_step()},
@@ -253,7 +282,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
                  {"owned_cells_per_rank", tank->owned_cells_per_rank()},
                  {"held_cells_per_rank", tank->held_cells_per_rank()}};
   run["end_time"] = rs.end_time;
-  run["outputs"] = {{"probes", "probes.csv"}, {"steps", "steps.csv"}, {"snapshots", fnpt::FieldWriter::index_name},
+  run["outputs"] = {{"probes", "probes.csv"}, {"steps", "steps.csv"}, {"snapshots", fields.layout().index_name},
                     {"log", "log.txt"}};
   if (rs.checkpoint_interval > 0 || resumed) run["outputs"]["checkpoint"] = checkpoint_file_name;
   if (resumed) run["resumed_from"] = {{"time", t_start}, {"checkpoint", checkpoint_file_name}};
@@ -297,10 +326,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   if (continue_files)
     {
       out.continue_probes(probe_names(cfg), t_start);
-      std::vector<fnpt::FieldWriter::Entry> kept;
-      for (const KeptSnapshot &k : keep_snapshots_until(dir, "fnpt_", t_start, {"nodes", "cells"}))
-        kept.push_back({k.time, k.file, k.rows[0], k.rows[1]});
-      if (rs.snapshot_interval > 0 || !kept.empty()) fields.continue_series(std::move(kept));
+      fields.continue_series(t_start);
     }
   else if (resumed)
     out.open_probes(probe_names(cfg)); // another rank's scratch copy; no evaluation here, as on rank 0
@@ -314,7 +340,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           out.open_probes(probe_names(cfg));
           out.write_probes(0.0, probe_values(*tank, report));
           write_step(report);
-          if (rs.snapshot_interval > 0) write_output("a field snapshot", [&] { fields.write(*tank); });
+          if (rs.snapshot_interval > 0) write_output("a field snapshot", [&] { write_fields(fields, *tank); });
         }
       catch (const OutputError &e)
         {
@@ -412,7 +438,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
             }
           if (rs.snapshot_interval > 0 && (t >= next_snap - eps || stop))
             {
-              guarded([&] { write_output("a field snapshot", [&] { fields.write(*tank); }); });
+              guarded([&] { write_output("a field snapshot", [&] { write_fields(fields, *tank); }); });
               advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
           if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps && !stop)

@@ -23,29 +23,42 @@ namespace hyflume::app {
 
 namespace {
 
-ParticleSnapshot snapshot(const sph::Simulation &sim)
+/// The particle snapshots: a poly-vertex grid of every particle (fluid and wall).
+SnapshotLayout particle_layout()
+{
+  using N = SnapshotLayout::Number;
+  SnapshotLayout l;
+  l.file_prefix = "particles_";
+  l.index_name = "particles.xdmf";
+  l.grid_name = "particles";
+  l.points = "position";
+  l.fields = {{"velocity", N::float64, 3}, {"pressure", N::float64, 1}, {"density", N::float64, 1},
+              {"kind", N::int32, 1}, {"id", N::uint32, 1}};
+  return l;
+}
+
+void write_snapshot(SnapshotWriter &writer, const sph::Simulation &sim)
 {
   const auto &ps = sim.particles();
-  ParticleSnapshot s;
-  s.time = sim.time();
-  s.x = ps.x;
-  s.z = ps.z;
-  s.u = ps.u;
-  s.w = ps.w;
-  s.p = ps.p;
-  s.rho = ps.rho;
-  s.id = ps.id;
-  s.kind.resize(ps.size());
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    s.kind[i] = static_cast<std::int32_t>(ps.kind[i]);
-  // Wall particles carry the velocity mirrored for the fluid; show the wall's own.
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] != sph::ParticleKind::fluid)
-      {
-        s.u[i] = ps.wall_u[i];
-        s.w[i] = ps.wall_w[i];
-      }
-  return s;
+  const std::size_t n = ps.size();
+  std::vector<double> xz(2 * n), velocity(3 * n, 0.0);
+  std::vector<std::int32_t> kind(n);
+  for (std::size_t i = 0; i < n; ++i)
+    {
+      xz[2 * i] = ps.x[i];
+      xz[2 * i + 1] = ps.z[i];
+      // Wall particles carry the velocity mirrored for the fluid; show the wall's own.
+      const bool fluid = ps.kind[i] == sph::ParticleKind::fluid;
+      velocity[3 * i] = fluid ? ps.u[i] : ps.wall_u[i];
+      velocity[3 * i + 1] = fluid ? ps.w[i] : ps.wall_w[i];
+      kind[i] = static_cast<std::int32_t>(ps.kind[i]);
+    }
+  SnapshotFrame f;
+  f.time = sim.time();
+  f.points = n;
+  f.xz = xz.data();
+  f.fields = {velocity.data(), ps.p.data(), ps.rho.data(), kind.data(), ps.id.data()};
+  writer.write(f);
 }
 
 /// The particle count before anything is allocated: the fluid lattice of the blocks (an upper
@@ -158,7 +171,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
 
   if (!opt.resume) remove_earlier_run_outputs(dir); // before this run writes anything
   RunOutput out(dir);
-  SnapshotWriter snapshots(dir);
+  SnapshotWriter snapshots(dir, particle_layout());
   const auto &ps = sim->particles();
   const auto &cfg = sim->config();
 
@@ -217,7 +230,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
       {
         out.open_probes(sim->probe_names());
         out.write_probes(0.0, sim->probe_values());
-        if (rs.snapshot_interval > 0) write_output("a particle snapshot", [&] { snapshots.write(snapshot(*sim)); });
+        if (rs.snapshot_interval > 0) write_output("a particle snapshot", [&] { write_snapshot(snapshots, *sim); });
       }
     catch (const OutputError &e)
       {
@@ -296,7 +309,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
             }
           if (rs.snapshot_interval > 0 && t >= next_snap - eps)
             {
-              write_output("a particle snapshot", [&] { snapshots.write(snapshot(*sim)); });
+              write_output("a particle snapshot", [&] { write_snapshot(snapshots, *sim); });
               advance_past(next_snap, rs.snapshot_interval, t, eps);
             }
           if (rs.checkpoint_interval > 0 && t >= next_checkpoint - eps)
@@ -333,7 +346,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   progress.finish(sim->time(), sim->statistics().steps);
   if (code != 0 && code != 4 && rs.snapshot_interval > 0)
     {
-      try { snapshots.write(snapshot(*sim)); } catch (...) {}
+      try { write_snapshot(snapshots, *sim); } catch (...) {}
     }
   // The end, or the interrupt, is a checkpoint too (not a failure: the last good one stays).
   // After the snapshot: the checkpoint re-sorts the particles.

@@ -16,10 +16,8 @@ add_library(hyflume_fnpt STATIC
   field_output.cc)
 target_include_directories(hyflume_fnpt PUBLIC ${HYFLUME_SOURCE_DIR})
 hyflume_use_dealii(hyflume_fnpt)
-# Field snapshots are written with the serial HDF5 C API (the OpenMPI flavour deal.II uses; no MPI
-# initialisation needed).
-target_include_directories(hyflume_fnpt PRIVATE ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(hyflume_fnpt PUBLIC hyflume_waves PRIVATE ${HDF5_C_LIBRARIES})
+# The field snapshots are handed to the app, which writes them (app/snapshot_writer.h): no HDF5 here.
+target_link_libraries(hyflume_fnpt PUBLIC hyflume_waves)
 # CHOLMOD (SuiteSparse, libsuitesparse-dev): the default direct solver of the Laplace problems.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 target_link_libraries(hyflume_fnpt PRIVATE ${CHOLMOD_LIBRARY})

@@ -1,41 +1,32 @@
-// Field snapshots of the FNPT tank for ParaView: one HDF5 file per snapshot
-// (snapshots/fnpt_NNNNNN.h5: nodes, cells, phi, phi_t, velocity, pressure) and an XDMF index
-// (fields.xdmf, a temporal collection of quadrilateral grids). The patches are built by deal.II's
-// DataOut on the sigma-mapped geometry with p subdivisions per cell (design notes §2.2); the mesh
-// is written with every snapshot because it moves. The index is rewritten after each snapshot, so
-// a run that stops leaves a readable series. Plain header (no deal.II).
+// Field snapshots of the FNPT tank for ParaView: the nodes and quadrilateral cells of the patches
+// deal.II's DataOut builds on the sigma-mapped geometry with p subdivisions per cell (design notes
+// §2.2), and phi, phi_t, the velocity and the Bernoulli pressure on the nodes. The mesh comes with
+// every snapshot because it moves. The app writes them as a snapshot series (HDF5 files and an
+// XDMF index, app/snapshot_writer.h). Plain header (no deal.II).
 #pragma once
 
-#include <string>
+#include <cstdint>
 #include <vector>
 
 namespace hyflume::fnpt {
 
 class NumericalWaveTank;
 
-class FieldWriter
+struct FieldSnapshot
 {
-public:
-  /// Writes under `directory` (which must exist, with a snapshots/ sub-folder or not).
-  explicit FieldWriter(const std::string &directory);
-  void write(const NumericalWaveTank &tank);
-  /// A snapshot of the series a resumed run takes over (its files stay as they are).
-  struct Entry
-  {
-    double time;
-    std::string file; // relative to the directory: snapshots/fnpt_NNNNNN.h5
-    std::size_t nodes, cells;
-  };
-  /// Continues a series with these snapshots written before (the resumed run's next one is
-  /// numbered after them) and rewrites the index.
-  void continue_series(std::vector<Entry> kept);
-  std::size_t count() const { return entries_.size(); }
-  static constexpr const char *index_name = "fields.xdmf";
-
-private:
-  void write_index() const;
-  std::string dir_;
-  std::vector<Entry> entries_;
+  double time = 0;
+  std::vector<double> nodes;        // (x, z) per node
+  std::vector<std::uint32_t> cells; // four node indices per cell, counter-clockwise
+  std::vector<double> phi, phi_t;   // per node [m^2/s], [m^2/s^2]
+  std::vector<double> velocity;     // (u, w, 0) per node [m/s]
+  std::vector<double> pressure;     // per node [Pa]
+  /// False on the MPI ranks above 0 of a distributed mesh: rank 0 holds the gathered snapshot.
+  bool complete = true;
+  std::size_t n_nodes() const { return nodes.size() / 2; }
+  std::size_t n_cells() const { return cells.size() / 4; }
 };
+
+/// The fields of the tank at its current time (collective on a distributed mesh).
+FieldSnapshot field_snapshot(const NumericalWaveTank &tank);
 
 } // namespace hyflume::fnpt
