@@ -438,6 +438,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
 
   prm.enter_subsection("Wavemaker");
   const std::string wm_type = prm.get("Type");
+  std::string wavemaker_signal; // for the finiteness check below
   if (wm_type != "none")
     {
       auto &wm = c.wavemaker;
@@ -451,6 +452,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
       const waves::PaddleType paddle =
         wm.type == sph::WavemakerType::piston ? waves::PaddleType::piston : waves::PaddleType::flap;
       const std::string signal = prm.get("Signal");
+      wavemaker_signal = signal;
       const double ramp_time = prm.get_double("Ramp time");
       // A zero height, period, stroke or frequency makes no wave (and the generators divide by
       // the periods and frequencies): refused here, with the entry's name, as the FNPT reader does.
@@ -603,6 +605,39 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
     }
   prm.leave_subsection();
   c.motion_horizon = settings.end_time;
+
+  // Every rigid motion stays finite over the run with its velocity and acceleration, and its
+  // acceleration leaves a time step that ends the run: the force limit dt <= Force CFL sqrt(h/|a|)
+  // (Monaghan 1992; sph/simulation.cc) must allow the run in at most 1e9 steps, as the output
+  // intervals must (a sinusoid of 1e300 m has a finite position and acceleration, and gave a NaN
+  // in the first step). Refused here, naming the section.
+  const double a_limit = c.smoothing_length() * std::pow(1e9 * c.cfl_force / settings.end_time, 2);
+  const double reach = std::hypot(c.tank_length, c.tank_height); // lever arm of a rotation
+  auto finite_motion = [&](const std::string &entry, const std::string &what,
+                           const std::shared_ptr<const sph::RigidMotion> &m) {
+    if (!m) return;
+    for (int k = 0; k <= 1000; ++k)
+      {
+        const double t = settings.end_time * k / 1000;
+        const sph::RigidState st = m->at(t);
+        const double acceleration = std::hypot(st.ax, st.az) + (std::abs(st.alpha) + st.omega * st.omega) * reach;
+        const std::pair<const char *, double> parts[] = {
+          {"displacement", std::hypot(st.dx, st.dz) + std::abs(st.theta)},
+          {"velocity", std::hypot(st.u, st.w) + std::abs(st.omega)},
+          {"acceleration", acceleration}};
+        for (const auto &[name, v] : parts)
+          if (!std::isfinite(v))
+            refuse(file, entry, "is " + what + ", whose " + name + " is not finite at t = " + str(t) + " s",
+                   "a motion whose displacement, velocity and acceleration stay finite from 0 to Time/End time "
+                   "(its amplitude, frequency or series)");
+        if (acceleration > a_limit)
+          refuse(file, entry, "is " + what + ", whose acceleration reaches " + str(acceleration) + " m/s^2 at t = " + str(t) +
+                                 " s: the time step Force CFL sqrt(h/|a|) would need more than 1e9 steps",
+                 "accelerations below h (1e9 Force CFL / End time)^2 = " + str(a_limit) + " m/s^2 (its amplitude, frequency or series)");
+      }
+  };
+  finite_motion("Tank motion/Type", tm_type, c.tank_motion);
+  if (c.wavemaker.type != sph::WavemakerType::none) finite_motion("Wavemaker/Signal", wavemaker_signal, c.wavemaker.motion);
 
   prm.enter_subsection("Damping zone");
   c.damping.x_start = prm.get_double("Start");

@@ -109,6 +109,8 @@ hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequ
 hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm
                 --set "Physics/Gravity=0")
 hyflume_refuses(reference_zero_length "LinearSloshingTank" reference sloshing --length 0)
+hyflume_refuses(tank_motion_beyond_any_time_step "entry 'Tank motion/Type' is sinusoid, whose acceleration reaches"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Amplitude=1e300")
 hyflume_refuses(sound_speed_below_long_wave_speed "entry 'SPH/Sound speed' is 1e-10 m/s, below sqrt(g H_fluid)" check ${GOOD_CASE}
                 --set "SPH/Sound speed=1e-10")
 set(FNPT_SOLITARY_CASE ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_solitary.prm)
