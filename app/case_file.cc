@@ -83,6 +83,38 @@ std::function<double(double)> formula(const std::string &file, const std::string
   return [f](double a) { return f->value(dealii::Point<1>(a)); };
 }
 
+CsvTable time_series_table(const std::string &file, const std::string &entry, const std::string &name,
+                           RunSettings &settings)
+{
+  if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
+  const std::string case_dir = std::filesystem::path(file).parent_path().string();
+  const std::string path = std::filesystem::path(name).is_absolute() || case_dir.empty() ? name : case_dir + "/" + name;
+  // Not a FIFO or a device, which would block the reading.
+  if (!std::filesystem::is_regular_file(path))
+    refuse(file, entry, "is '" + name + "', which is not a file (taken relative to the case file's folder: " + path + ")",
+           "a CSV file of numbers (t, value)");
+  try
+    {
+      CsvTable t = read_csv_table(path);
+      // The motion holds its first row before the series starts and its last after it ends.
+      const double t0 = t.columns[0].front(), t1 = t.columns[0].back();
+      if (t0 > 0 || t1 < settings.end_time)
+        settings.notes.push_back(entry + " '" + name + "' covers t = " + str(t0) + " to " + str(t1) +
+                                 " s of the run's 0 to " + str(settings.end_time) +
+                                 " s; outside that the motion holds its first or last row");
+      return t;
+    }
+  catch (const std::exception &e)
+    {
+      std::error_code ec;
+      const auto where = std::filesystem::weakly_canonical(path, ec);
+      refuse(file, entry,
+             std::string("cannot be used: ") + e.what() + " (the path '" + name +
+               "' is taken relative to the case file's folder: " + (ec ? path : where.string()) + ")",
+             "a CSV file of numbers (t, value)");
+    }
+}
+
 std::function<double(double)> time_formula(const std::string &file, const std::string &entry, const std::string &text,
                                            double gravity, double end_time)
 {

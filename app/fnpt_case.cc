@@ -7,6 +7,7 @@
 #include "fnpt/wavemaker.h"
 #include "waves/analytic_waves.h"
 #include "waves/dispersion.h"
+#include "waves/time_series.h"
 #include "waves/wavemaker.h"
 
 #include <deal.II/base/function_parser.h>
@@ -124,10 +125,11 @@ void declare_fnpt_parameters(ParameterHandler &prm)
           "moving: length L_m over which the paddle displacement decays to 0; 0: 4 x the depth at the paddle. "
           "The stroke must stay below 0.8 L_m.");
   declare(prm, "Hinge height", "0", Patterns::Double(0), "m", "flap: height of the hinge above the bed.");
-  declare(prm, "Signal", "regular", Patterns::Selection("regular|sinusoidal|irregular|solitary|formula"), "-",
+  declare(prm, "Signal", "regular", Patterns::Selection("regular|sinusoidal|irregular|solitary|formula|time_series"), "-",
           "regular: target Wave height and Wave period through the linear transfer function; sinusoidal: "
           "X = (Stroke/2) sin(omega t); irregular: spectrum with seeded phases; solitary: Goring (1978) "
-          "paddle for Wave height; formula: Motion X(t).");
+          "paddle for Wave height; formula: Motion X(t); time_series: X(t) from Time series file (a measured "
+          "stroke record).");
   declare(prm, "Wave height", "0.1", Patterns::Double(0), "m", "regular and solitary: target height H.");
   declare(prm, "Wave period", "2", Patterns::Double(0), "s", "regular: period T.");
   declare_wave_theory_entries(prm);
@@ -146,6 +148,10 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   declare(prm, "Motion", "0", Patterns::Anything(), "m",
           "formula: paddle displacement at the still-water level X(t) (muparser; constants pi, g); velocity and "
           "acceleration by central differences. Start from rest: X(0) = X'(0) = 0.");
+  declare(prm, "Time series file", "", Patterns::Anything(), "-",
+          "time_series: CSV file with columns t [s], X [m] (path relative to the case file), X the displacement "
+          "at the still-water level, interpolated by cubic Hermite splines; X(0) = 0. Before its first row the "
+          "first value holds, after its last the last.");
   prm.leave_subsection();
 
   prm.enter_subsection("Absorption");
@@ -258,7 +264,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   prm.leave_subsection();
 
   auto &wm = c.wavemaker;
-  std::string wm_formula;
+  std::string wm_formula, wm_series_file;
   bool relaxation_generation = false;
   double relaxation_generation_length = 0, relaxation_absorption_length = 0;
   prm.enter_subsection("Wavemaker");
@@ -275,7 +281,9 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                 : sig == "sinusoidal" ? PaddleSignal::sinusoidal
                 : sig == "irregular"  ? PaddleSignal::irregular
                 : sig == "solitary"   ? PaddleSignal::solitary
-                                      : PaddleSignal::formula;
+                : sig == "formula"    ? PaddleSignal::formula
+                                      : PaddleSignal::time_series;
+    wm_series_file = trim(prm.get("Time series file"));
     wm.height = prm.get_double("Wave height");
     wm.period = prm.get_double("Wave period");
     const WaveTheoryEntries theory = read_wave_theory_entries(prm);
@@ -459,6 +467,46 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
             refuse(file, "Wavemaker/Motion", "gives X(0) = " + str(wm.formula(0.0)) + " m",
                    "a motion that starts at the rest position, X(0) = 0");
           break;
+        case PaddleSignal::time_series:
+          {
+            const CsvTable t = time_series_table(file, "Wavemaker/Time series file", wm_series_file, settings);
+            if (t.columns.size() < 2) refuse(file, "Wavemaker/Time series file", "has fewer than two columns", "t, X");
+            try
+              {
+                const waves::TabulatedSignal x(t.columns[0], t.columns[1]);
+                double stroke = 0;
+                for (const double v : t.columns[1]) stroke = std::max(stroke, std::abs(v));
+                if (std::abs(x.value(0.0)) > 1e-9 * stroke)
+                  refuse(file, "Wavemaker/Time series file", "gives X(0) = " + str(x.value(0.0)) + " m",
+                         "a motion that starts at the rest position, X(0) = 0");
+              }
+            catch (const std::invalid_argument &e)
+              {
+                refuse(file, "Wavemaker/Time series file", e.what(), "increasing times");
+              }
+            wm.series_t = t.columns[0];
+            wm.series_x = t.columns[1];
+            break;
+          }
+        }
+      // A user signal has no period of its own: its time scale is max|X''| / max|X'| over the
+      // run (omega for a sinusoid), which sets the time step as Steps per period does for the
+      // generated signals.
+      if (wm.signal == PaddleSignal::formula || wm.signal == PaddleSignal::time_series)
+        {
+          const auto paddle = make_paddle_motion(wm, d0, c.gravity);
+          double v_max = 0, a_max = 0;
+          for (int k = 0; k <= 4000; ++k)
+            {
+              const double t = settings.end_time * k / 4000;
+              v_max = std::max(v_max, std::abs(paddle->velocity(t)));
+              a_max = std::max(a_max, std::abs(paddle->acceleration(t)));
+            }
+          if (v_max > 0 && a_max > 0 && std::isfinite(a_max / v_max))
+            {
+              omega_ref = a_max / v_max;
+              k_ref = waves::wavenumber(omega_ref, d0, c.gravity);
+            }
         }
     }
 

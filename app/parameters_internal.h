@@ -3,6 +3,7 @@
 #pragma once
 
 #include "app/case_file.h"
+#include "app/csv_table.h"
 #include "fnpt/config.h"
 #include "waves/wavemaker.h"
 
@@ -39,6 +40,12 @@ std::vector<std::string> split(const std::string &s, char sep);
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
                                       const std::string &variable, const std::map<std::string, double> &constants,
                                       double probe_value);
+/// The time series (t, value, ...) that a case-file entry names, a CSV file taken relative to the
+/// case file's folder: refused, naming the entry, when it is not a readable file of finite
+/// numbers; a series that does not cover the run (0 to End time) is noted in settings.notes, with
+/// what the motion does outside it (holds its first or last row).
+CsvTable time_series_table(const std::string &file, const std::string &entry, const std::string &name,
+                           RunSettings &settings);
 /// A formula of time t (constants pi, g) that drives a motion: refused as `formula` does, and also
 /// where it is not finite at any of 1000 instants over (0, end_time].
 std::function<double(double)> time_formula(const std::string &file, const std::string &entry, const std::string &text,

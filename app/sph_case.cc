@@ -398,40 +398,11 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
   prm.leave_subsection();
 
   // Wavemaker, tank motion, damping zone.
-  const std::string case_dir = std::filesystem::path(file).parent_path().string();
-  auto resolve = [&](const std::string &p) {
-    return std::filesystem::path(p).is_absolute() || case_dir.empty() ? p : case_dir + "/" + p;
-  };
   auto time_formula = [&](const std::string &entry, const std::string &expr) {
     return internal::time_formula(file, entry, expr, c.gravity, settings.end_time);
   };
   auto table = [&](const std::string &entry, const std::string &name) {
-    if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
-    // Not a FIFO or a device, which would block the reading.
-    if (!std::filesystem::is_regular_file(resolve(name)))
-      refuse(file, entry, "is '" + name + "', which is not a file (taken relative to the case file's folder: " +
-                            resolve(name) + ")",
-             "a CSV file of numbers (t, value)");
-    try
-      {
-        CsvTable t = read_csv_table(resolve(name));
-        // The motion holds its first row before the series starts and its last after it ends.
-        const double t0 = t.columns[0].front(), t1 = t.columns[0].back();
-        if (t0 > 0 || t1 < settings.end_time)
-          settings.notes.push_back(entry + " '" + name + "' covers t = " + str(t0) + " to " + str(t1) +
-                                   " s of the run's 0 to " + str(settings.end_time) +
-                                   " s; outside that the motion holds its first or last row");
-        return t;
-      }
-    catch (const std::exception &e)
-      {
-        std::error_code ec;
-        const auto where = std::filesystem::weakly_canonical(resolve(name), ec);
-        refuse(file, entry,
-               std::string("cannot be used: ") + e.what() + " (the path '" + name + "' is taken relative to the case file's folder: " +
-                 (ec ? resolve(name) : where.string()) + ")",
-               "a CSV file of numbers (t, value)");
-      }
+    return time_series_table(file, entry, name, settings);
   };
   double fluid_top_at = 0; // top of the fluid, for the default wavemaker depth
   for (const auto &b : c.fluid_blocks) fluid_top_at = std::max(fluid_top_at, b.z1);

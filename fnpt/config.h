@@ -33,7 +33,8 @@ enum class PaddleSignal
   sinusoidal, // given stroke and angular frequency, X = (S/2) sin(omega t)
   irregular,  // JONSWAP / Bretschneider sea, seeded phases
   solitary,   // Goring (1978) solitary-wave paddle
-  formula     // user formula X(t)
+  formula,    // user formula X(t)
+  time_series // X(t) tabulated (a measured stroke), interpolated by cubic Hermite splines
 };
 
 enum class SpectrumShape { jonswap, bretschneider };
@@ -75,6 +76,8 @@ struct WavemakerConfig
   // acceleration are taken by central differences.
   std::function<double(double)> formula;
   std::string formula_text;
+  // time_series: the samples of X(t) (waves::TabulatedSignal)
+  std::vector<double> series_t, series_x;
 };
 
 /// Horizontal motion of the whole tank (sloshing), x_T(t). The solver works in the tank frame,

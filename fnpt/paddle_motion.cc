@@ -1,6 +1,7 @@
 // Paddle motions of the FNPT wavemaker: the signals come from waves/ (shared with the SPH
 // wavemaker); a user formula is differentiated here.
 #include "fnpt/wavemaker.h"
+#include "waves/time_series.h"
 
 #include "waves/wavemaker.h"
 
@@ -81,6 +82,8 @@ std::shared_ptr<const waves::PaddleMotion> make_paddle_motion(const WavemakerCon
       return waves::make_goring_solitary_paddle(c.height, depth, gravity,
                                                 c.solitary_third_order ? waves::SolitaryTheory::third_order
                                                                        : waves::SolitaryTheory::first_order);
+    case PaddleSignal::time_series:
+      return waves::make_tabulated_paddle(c.series_t, c.series_x);
     case PaddleSignal::formula:
       if (!c.formula) throw std::invalid_argument("wavemaker formula missing");
       return std::make_shared<FormulaPaddle>(c.formula);

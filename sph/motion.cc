@@ -49,44 +49,15 @@ RigidState FunctionMotion::at(double t) const
 
 TimeSeriesMotion::TimeSeriesMotion(std::vector<double> t, std::vector<double> dx,
                                    std::vector<double> dz, std::vector<double> theta)
-  : t_(std::move(t)), dx_(std::move(dx)), dz_(std::move(dz)), theta_(std::move(theta))
-{
-  if (t_.size() < 2 || dx_.size() != t_.size() || dz_.size() != t_.size() || theta_.size() != t_.size())
-    throw std::invalid_argument("a motion time series needs at least two samples of t, dx, dz, theta");
-  for (std::size_t i = 1; i < t_.size(); ++i)
-    if (!(t_[i] > t_[i - 1])) throw std::invalid_argument("motion time series: times must increase");
-}
+  : dx_(t, std::move(dx)), dz_(t, std::move(dz)), theta_(t, std::move(theta))
+{}
 
 RigidState TimeSeriesMotion::at(double t) const
 {
   RigidState s;
-  const std::size_t n = t_.size();
-  if (t <= t_.front() || t >= t_.back())
-    {
-      const std::size_t k = t <= t_.front() ? 0 : n - 1;
-      s.dx = dx_[k];
-      s.dz = dz_[k];
-      s.theta = theta_[k];
-      return s;
-    }
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
-  const double t0 = t_[i], t1 = t_[i + 1], h = t1 - t0, q = (t - t0) / h;
-  // Cubic Hermite on [t0, t1] with Catmull-Rom (finite-difference) tangents.
-  auto hermite = [&](const std::vector<double> &y, double &v, double &d1, double &d2) {
-    auto slope = [&](std::size_t k) {
-      if (k == 0) return (y[1] - y[0]) / (t_[1] - t_[0]);
-      if (k == n - 1) return (y[n - 1] - y[n - 2]) / (t_[n - 1] - t_[n - 2]);
-      return (y[k + 1] - y[k - 1]) / (t_[k + 1] - t_[k - 1]);
-    };
-    const double m0 = slope(i) * h, m1 = slope(i + 1) * h, y0 = y[i], y1 = y[i + 1];
-    const double q2 = q * q, q3 = q2 * q;
-    v = (2 * q3 - 3 * q2 + 1) * y0 + (q3 - 2 * q2 + q) * m0 + (-2 * q3 + 3 * q2) * y1 + (q3 - q2) * m1;
-    d1 = ((6 * q2 - 6 * q) * y0 + (3 * q2 - 4 * q + 1) * m0 + (-6 * q2 + 6 * q) * y1 + (3 * q2 - 2 * q) * m1) / h;
-    d2 = ((12 * q - 6) * y0 + (6 * q - 4) * m0 + (-12 * q + 6) * y1 + (6 * q - 2) * m1) / (h * h);
-  };
-  hermite(dx_, s.dx, s.u, s.ax);
-  hermite(dz_, s.dz, s.w, s.az);
-  hermite(theta_, s.theta, s.omega, s.alpha);
+  dx_.evaluate(t, s.dx, s.u, s.ax);
+  dz_.evaluate(t, s.dz, s.w, s.az);
+  theta_.evaluate(t, s.theta, s.omega, s.alpha);
   return s;
 }
 

@@ -3,6 +3,8 @@
 // (Adami et al. 2012 pressure with the wall acceleration; Marrone et al. 2013 velocity).
 #pragma once
 
+#include "waves/time_series.h"
+
 #include <functional>
 #include <memory>
 #include <string>
@@ -88,9 +90,9 @@ private:
   double h_;
 };
 
-/// dx, dz, theta sampled in a table (e.g. a CSV file), interpolated with monotone-free cubic
-/// Hermite splines (Catmull-Rom tangents), so that velocity and acceleration are continuous
-/// piecewise functions; before the first sample the first value holds, after the last the last.
+/// dx, dz, theta sampled in a table (e.g. a CSV file), each interpolated by waves::TabulatedSignal
+/// (cubic Hermite, Catmull-Rom tangents: the velocity is continuous, the acceleration piecewise
+/// linear); before the first sample the first value holds, after the last the last.
 class TimeSeriesMotion : public RigidMotion
 {
 public:
@@ -99,7 +101,7 @@ public:
   RigidState at(double t) const override;
 
 private:
-  std::vector<double> t_, dx_, dz_, theta_;
+  waves::TabulatedSignal dx_, dz_, theta_;
 };
 
 /// A horizontal translation X(t) = R(t) sum_n a_n cos(2 pi f_n t + phi_n) from spectral components

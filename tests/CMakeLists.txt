@@ -199,6 +199,11 @@ add_test(NAME cli.fnpt_checkpoint_resume
                  ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
 set_tests_properties(cli.fnpt_checkpoint_resume PROPERTIES LABELS "cli;fnpt" TIMEOUT 180 PROCESSORS 2
                      ENVIRONMENT "DEAL_II_NUM_THREADS=2")
+# A stroke record (Signal = time_series) drives the FNPT paddle as the analytic signal it samples.
+add_test(NAME cli.fnpt_time_series_paddle
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fnpt_time_series_paddle.sh $<TARGET_FILE:hyflume>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm)
+set_tests_properties(cli.fnpt_time_series_paddle PROPERTIES LABELS "cli;fnpt" TIMEOUT 120)
 add_test(NAME cli.list_shows_bundled_cases
          COMMAND $<TARGET_FILE:hyflume> list)
 set_tests_properties(cli.list_shows_bundled_cases PROPERTIES

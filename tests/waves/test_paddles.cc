@@ -1,7 +1,8 @@
 // Paddle motions: ramp, analytic derivatives, regular first- and second-order strokes (Madsen
 // 1971 and its flap analogue; the full Schaffer 1996 theory), sinusoidal paddle, Goring (1978)
-// solitary-wave paddle.
+// solitary-wave paddle, tabulated signals.
 #include "waves/analytic_waves.h"
+#include "waves/time_series.h"
 #include "waves/wavemaker.h"
 
 #include "numerics.h"
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <string>
@@ -472,4 +474,72 @@ TEST(GoringPaddleThirdOrder, ProfileCelerityAndTrajectory)
       // The third-order wave is wider than the first-order one (alpha < sqrt(3e/4)): larger stroke.
       EXPECT_GT(volume / d, std::sqrt(16 * H * d / 3) * 0.999);
     }
+}
+
+// --- Tabulated signals (a measured stroke, a tank-motion record) ---------------------------------
+
+// Catmull-Rom tangents are exact for a quadratic on equispaced samples, and the cubic Hermite
+// interpolant with exact tangents reproduces it: value, rate and second rate exact between the
+// interior samples.
+TEST(TabulatedSignal, ReproducesAQuadraticExactly)
+{
+  std::vector<double> t, y;
+  for (int i = 0; i <= 20; ++i)
+    {
+      t.push_back(0.1 * i);
+      y.push_back(1 + 2 * t.back() + 3 * t.back() * t.back());
+    }
+  const hyflume::waves::TabulatedSignal s(t, y);
+  for (double tt = 0.13; tt < 1.85; tt += 0.071)
+    {
+      double v, d1, d2;
+      s.evaluate(tt, v, d1, d2);
+      EXPECT_NEAR(v, 1 + 2 * tt + 3 * tt * tt, 1e-12) << tt;
+      EXPECT_NEAR(d1, 2 + 6 * tt, 1e-11) << tt;
+      EXPECT_NEAR(d2, 6, 1e-9) << tt;
+    }
+}
+
+// Sampled every h, a sinusoid is interpolated with errors that fall as h^3 (value), h^2 (rate) and
+// h (second rate), the orders of the Catmull-Rom tangents' truncation error; outside the samples
+// the end values hold at rest.
+TEST(TabulatedSignal, ConvergesOnASinusoidAtTheOrdersOfItsTangents)
+{
+  const double omega = 3.13, a = 0.1;
+  auto max_errors = [&](double h) {
+    std::vector<double> t, y;
+    for (double tt = 0; tt <= 10 + 1e-12; tt += h)
+      {
+        t.push_back(tt);
+        y.push_back(a * std::sin(omega * tt));
+      }
+    const hyflume::waves::TabulatedSignal s(t, y);
+    std::array<double, 3> e{0, 0, 0};
+    for (double tt = 1; tt < 9; tt += 0.0037)
+      {
+        double v, d1, d2;
+        s.evaluate(tt, v, d1, d2);
+        e[0] = std::max(e[0], std::abs(v - a * std::sin(omega * tt)));
+        e[1] = std::max(e[1], std::abs(d1 - a * omega * std::cos(omega * tt)));
+        e[2] = std::max(e[2], std::abs(d2 + a * omega * omega * std::sin(omega * tt)));
+      }
+    return e;
+  };
+  const auto coarse = max_errors(0.02), fine = max_errors(0.01);
+  EXPECT_NEAR(std::log2(coarse[0] / fine[0]), 3, 0.3);
+  EXPECT_NEAR(std::log2(coarse[1] / fine[1]), 2, 0.3);
+  EXPECT_NEAR(std::log2(coarse[2] / fine[2]), 1, 0.3);
+  // At 300 samples per period the stroke record is good to 1e-5 of its amplitude.
+  EXPECT_LT(fine[0], 1e-5 * a);
+
+  const hyflume::waves::TabulatedSignal s({1, 2, 3}, {0.5, 0.7, 0.2});
+  double v, d1, d2;
+  s.evaluate(0.2, v, d1, d2);
+  EXPECT_EQ(v, 0.5);
+  EXPECT_EQ(d1, 0);
+  s.evaluate(7, v, d1, d2);
+  EXPECT_EQ(v, 0.2);
+  EXPECT_EQ(d2, 0);
+  EXPECT_THROW(hyflume::waves::TabulatedSignal({0, 0}, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(hyflume::waves::TabulatedSignal({0}, {1}), std::invalid_argument);
 }
