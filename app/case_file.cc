@@ -83,6 +83,14 @@ std::function<double(double)> formula(const std::string &file, const std::string
   return [f](double a) { return f->value(dealii::Point<1>(a)); };
 }
 
+void check_solitary_height(const std::string &file, double height, double depth)
+{
+  if (!(height > 0) || height > waves::max_solitary_height_over_depth * depth)
+    refuse(file, "Wavemaker/Wave height", "is " + str(height) + " m for a solitary wave in " + str(depth) + " m",
+           "0 < H <= 0.6 d (the first- and third-order solitary waves of the Goring paddle are weakly nonlinear "
+           "theories)");
+}
+
 CsvTable time_series_table(const std::string &file, const std::string &entry, const std::string &name,
                            RunSettings &settings)
 {

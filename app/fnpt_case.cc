@@ -450,9 +450,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
           k_ref = waves::wavenumber(omega_ref, d0, c.gravity);
           break;
         case PaddleSignal::solitary:
-          if (!(wm.height > 0) || wm.height > 0.6 * d0)
-            refuse(file, "Wavemaker/Wave height", "is " + str(wm.height) + " m for a solitary wave in " + str(d0) + " m",
-                   "0 < H <= 0.6 d (the first- and third-order solitary waves of the Goring paddle are weakly nonlinear theories)");
+          check_solitary_height(file, wm.height, d0);
           {
             // Effective period of the solitary wave: the time its elevation stays above 2e-3 H.
             const double K = std::sqrt(3 * wm.height / (4 * d0 * d0 * d0)), cs = std::sqrt(c.gravity * (d0 + wm.height));

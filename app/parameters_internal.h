@@ -40,6 +40,9 @@ std::vector<std::string> split(const std::string &s, char sep);
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
                                       const std::string &variable, const std::map<std::string, double> &constants,
                                       double probe_value);
+/// Refuses a solitary wave (Wavemaker/Wave height) outside 0 < H <= 0.6 d, the range of the
+/// Goring paddle's theories (waves::max_solitary_height_over_depth); both solvers call it.
+void check_solitary_height(const std::string &file, double height, double depth);
 /// The time series (t, value, ...) that a case-file entry names, a CSV file taken relative to the
 /// case file's folder: refused, naming the entry, when it is not a readable file of finite
 /// numbers; a series that does not cover the run (0 to End time) is noted in settings.notes, with

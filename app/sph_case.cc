@@ -409,7 +409,7 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
 
   prm.enter_subsection("Wavemaker");
   const std::string wm_type = prm.get("Type");
-  std::string wavemaker_signal; // for the finiteness check below
+  std::string wavemaker_signal; // for the motion check below
   if (wm_type != "none")
     {
       auto &wm = c.wavemaker;
@@ -473,7 +473,9 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
         {
           if (wm.type != sph::WavemakerType::piston)
             refuse(file, "Wavemaker/Signal", "is solitary for a flap", "solitary waves with a piston");
-          motion = waves::make_goring_solitary_paddle(positive("Wave height", "m", "height"), depth, c.gravity,
+          const double H = positive("Wave height", "m", "height");
+          check_solitary_height(file, H, depth);
+          motion = waves::make_goring_solitary_paddle(H, depth, c.gravity,
                                                       read_wave_theory_entries(prm).solitary);
         }
       else
@@ -526,6 +528,9 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
   if (tm_type == "sinusoid")
     {
       const double a = prm.get_double("Amplitude"), w = prm.get_double("Angular frequency");
+      if (!(w > 0))
+        refuse(file, "Tank motion/Angular frequency", "is " + str(w) + " rad/s",
+               "a positive angular frequency for a sinusoid tank motion");
       c.tank_motion = std::make_shared<sph::FunctionMotion>([a, w](double t) { return a * std::sin(w * t); },
                                                            nullptr, nullptr);
     }
@@ -576,39 +581,6 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
     }
   prm.leave_subsection();
   c.motion_horizon = settings.end_time;
-
-  // Every rigid motion stays finite over the run with its velocity and acceleration, and its
-  // acceleration leaves a time step that ends the run: the force limit dt <= Force CFL sqrt(h/|a|)
-  // (Monaghan 1992; sph/simulation.cc) must allow the run in at most 1e9 steps, as the output
-  // intervals must (a sinusoid of 1e300 m has a finite position and acceleration, and gave a NaN
-  // in the first step). Refused here, naming the section.
-  const double a_limit = c.smoothing_length() * std::pow(1e9 * c.cfl_force / settings.end_time, 2);
-  const double reach = std::hypot(c.tank_length, c.tank_height); // lever arm of a rotation
-  auto finite_motion = [&](const std::string &entry, const std::string &what,
-                           const std::shared_ptr<const sph::RigidMotion> &m) {
-    if (!m) return;
-    for (int k = 0; k <= 1000; ++k)
-      {
-        const double t = settings.end_time * k / 1000;
-        const sph::RigidState st = m->at(t);
-        const double acceleration = std::hypot(st.ax, st.az) + (std::abs(st.alpha) + st.omega * st.omega) * reach;
-        const std::pair<const char *, double> parts[] = {
-          {"displacement", std::hypot(st.dx, st.dz) + std::abs(st.theta)},
-          {"velocity", std::hypot(st.u, st.w) + std::abs(st.omega)},
-          {"acceleration", acceleration}};
-        for (const auto &[name, v] : parts)
-          if (!std::isfinite(v))
-            refuse(file, entry, "is " + what + ", whose " + name + " is not finite at t = " + str(t) + " s",
-                   "a motion whose displacement, velocity and acceleration stay finite from 0 to Time/End time "
-                   "(its amplitude, frequency or series)");
-        if (acceleration > a_limit)
-          refuse(file, entry, "is " + what + ", whose acceleration reaches " + str(acceleration) + " m/s^2 at t = " + str(t) +
-                                 " s: the time step Force CFL sqrt(h/|a|) would need more than 1e9 steps",
-                 "accelerations below h (1e9 Force CFL / End time)^2 = " + str(a_limit) + " m/s^2 (its amplitude, frequency or series)");
-      }
-  };
-  finite_motion("Tank motion/Type", tm_type, c.tank_motion);
-  if (c.wavemaker.type != sph::WavemakerType::none) finite_motion("Wavemaker/Signal", wavemaker_signal, c.wavemaker.motion);
 
   prm.enter_subsection("Damping zone");
   c.damping.x_start = prm.get_double("Start");
@@ -778,6 +750,64 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
         refuse(file, "SPH/Sound speed", "is 0 and cannot be derived (g H_fluid = 0)",
                "a positive Sound speed when gravity or the fluid height is zero");
     }
+  // Every rigid motion stays finite over the run with its velocity and acceleration, slower than
+  // the sound speed (weak compressibility holds for speeds well below c0; a wall faster than c0
+  // compresses the water next to it by order one), and its acceleration leaves a time step that
+  // ends the run: the force limit dt <= Force CFL sqrt(h/|a|) (Monaghan 1992; sph/simulation.cc)
+  // must allow the run in at most 1e9 steps, as the output intervals must (a sinusoid of 1e300 m
+  // has a finite position and acceleration, and gave a NaN in the first step). Refused here,
+  // naming the entry that sets the size of the motion.
+  {
+    const double a_limit = c.smoothing_length() * std::pow(1e9 * c.cfl_force / settings.end_time, 2);
+    const double reach = std::hypot(c.tank_length, c.tank_height); // lever arm of a rotation
+    // `entry`: the entry that sets the motion's size; for a formula motion (`formulas`: the
+    // section), the formula of the component that fails.
+    auto check_motion = [&](const std::string &what, const std::shared_ptr<const sph::RigidMotion> &m,
+                            const std::string &entry_of_size, const std::string &formulas) {
+      if (!m) return;
+      for (int k = 0; k <= 1000; ++k)
+        {
+          const double t = settings.end_time * k / 1000;
+          const sph::RigidState st = m->at(t);
+          const double speed = std::hypot(st.u, st.w) + std::abs(st.omega) * reach;
+          const double acceleration = std::hypot(st.ax, st.az) + (std::abs(st.alpha) + st.omega * st.omega) * reach;
+          auto entry = [&](double horizontal, double vertical, double rotation) {
+            if (formulas.empty()) return entry_of_size;
+            auto big = [](double v) { return !std::isfinite(v) ? HUGE_VAL : std::abs(v); };
+            const double h = big(horizontal), v = big(vertical), r = big(rotation) * reach;
+            return formulas + (h >= v && h >= r ? "Horizontal" : v >= r ? "Vertical" : "Rotation");
+          };
+          const std::pair<const char *, double> parts[] = {
+            {"displacement", std::hypot(st.dx, st.dz) + std::abs(st.theta)}, {"velocity", speed}, {"acceleration", acceleration}};
+          for (const auto &[name, v] : parts)
+            if (!std::isfinite(v))
+              refuse(file, entry(st.ax, st.az, st.alpha), "makes the " + what + "'s " + name + " not finite at t = " + str(t) + " s",
+                     "a motion whose displacement, velocity and acceleration stay finite from 0 to Time/End time");
+          if (speed > c.sound_speed)
+            refuse(file, entry(st.u, st.w, st.omega),
+                   "makes the " + what + " move at " + str(speed) + " m/s at t = " + str(t) +
+                     " s, faster than the sound speed c0 = " + str(c.sound_speed) + " m/s",
+                   "a motion slower than the sound speed (weak compressibility wants speeds below c0 / 10; raise "
+                   "SPH/Sound speed for a fast motion)");
+          if (acceleration > a_limit)
+            refuse(file, entry(st.ax, st.az, st.alpha),
+                   "makes the " + what + "'s acceleration reach " + str(acceleration) + " m/s^2 at t = " + str(t) +
+                     " s: the time step Force CFL sqrt(h/|a|) would need more than 1e9 steps",
+                   "accelerations below h (1e9 Force CFL / End time)^2 = " + str(a_limit) + " m/s^2");
+        }
+    };
+    const std::map<std::string, std::string> tank_entry = {{"sinusoid", "Tank motion/Amplitude"},
+                                                           {"random", "Tank motion/Significant height"},
+                                                           {"time_series", "Tank motion/Time series file"}};
+    if (c.tank_motion)
+      check_motion(tm_type + " tank motion", c.tank_motion, tm_type == "formula" ? "" : tank_entry.at(tm_type),
+                   tm_type == "formula" ? "Tank motion/" : "");
+    const std::map<std::string, std::string> paddle_entry = {
+      {"regular", "Wavemaker/Wave height"}, {"sinusoidal", "Wavemaker/Stroke"}, {"irregular", "Wavemaker/Wave height"},
+      {"solitary", "Wavemaker/Wave height"}, {"formula", "Wavemaker/Formula"}, {"time_series", "Wavemaker/Time series file"}};
+    if (c.wavemaker.type != sph::WavemakerType::none)
+      check_motion(wavemaker_signal + " paddle", c.wavemaker.motion, paddle_entry.at(wavemaker_signal), "");
+  }
   for (const auto &p : c.probes)
     {
       auto outside = [&](double x, double z) { return x < -eps || x > L + eps || z < -eps || z > H + eps; };

@@ -109,8 +109,11 @@ hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequ
 hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm
                 --set "Physics/Gravity=0")
 hyflume_refuses(reference_zero_length "LinearSloshingTank" reference sloshing --length 0)
-hyflume_refuses(tank_motion_beyond_any_time_step "entry 'Tank motion/Type' is sinusoid, whose acceleration reaches"
-                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Amplitude=1e300")
+hyflume_refuses(tank_motion_faster_than_sound
+                "entry 'Tank motion/Amplitude' makes the sinusoid tank motion move at 2629205 m/s at t = 0 s, faster than the sound speed"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Amplitude=1e6")
+hyflume_refuses(solitary_wave_too_high "entry 'Wavemaker/Wave height' is 1 m for a solitary wave in 0.5 m"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/solitary_wall.prm --set "Wavemaker/Wave height=1")
 hyflume_refuses(sound_speed_below_long_wave_speed "entry 'SPH/Sound speed' is 1e-10 m/s, below sqrt(g H_fluid)" check ${GOOD_CASE}
                 --set "SPH/Sound speed=1e-10")
 set(FNPT_SOLITARY_CASE ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_solitary.prm)

@@ -9,6 +9,7 @@
 
 #include "waves/depth_functions.h"
 #include "waves/dispersion.h"
+#include "waves/wavemaker.h"
 
 #include <algorithm>
 #include <cmath>
@@ -194,6 +195,7 @@ SolitaryWave::SolitaryWave(double height, double depth, double x0, double gravit
 {
   require(height > 0 && depth > 0 && gravity > 0 && density > 0,
           "SolitaryWave: height, depth, gravity and density must be positive");
+  require(height <= max_solitary_height_over_depth * depth, "SolitaryWave: the height must be at most 0.6 x the depth");
   K_ = std::sqrt(3.0 * height / (4.0 * depth * depth * depth));
   c_ = std::sqrt(gravity * (depth + height));
 }

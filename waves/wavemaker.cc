@@ -485,6 +485,7 @@ std::unique_ptr<PaddleMotion> make_goring_solitary_paddle(double height, double 
                                                           SolitaryTheory theory)
 {
   require(height > 0 && depth > 0 && gravity > 0, "Goring paddle: height, depth and gravity must be positive");
+  require(height <= max_solitary_height_over_depth * depth, "Goring paddle: the height must be at most 0.6 x the depth");
   return std::make_unique<GoringPaddle>(height, depth, gravity, theory);
 }
 

@@ -27,6 +27,13 @@ double flap_height_to_stroke(double k, double depth, double hinge_above_bed);
 /// (R(t) = (1 - cos(pi t / duration)) / 2, seed thesis eq. 5.5.) duration = 0: a step at t = 0.
 double ramp(double t, double duration);
 
+/// The highest solitary wave, H/d, that the first- and third-order theories of the Goring paddle
+/// and of SolitaryWave are used for: both are weakly nonlinear expansions in H/d (the highest
+/// solitary wave of the Euler equations is H/d = 0.83, Longuet-Higgins & Fenton 1974). Far above
+/// it the third-order paddle's stroke even falls again with H (H/d = 1.4 to 4 gave strokes that
+/// H/d = 0.8 exceeded).
+constexpr double max_solitary_height_over_depth = 0.6;
+
 /// Derivative of order 0, 1 or 2 of ramp(t, duration) with respect to t (the second derivative
 /// jumps at t = 0 and t = duration, as the half-cosine ramp's does).
 double ramp_derivative(double t, double duration, int order);
