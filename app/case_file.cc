@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -60,24 +61,95 @@ std::vector<std::string> split(const std::string &s, char sep)
   return out;
 }
 
+namespace {
+/// While it lives, std::cerr writes into a string: deal.II's FunctionParser prints muparser's
+/// diagnosis there ("Message: <Missing parenthesis>", "Position: <9>", ...) before it throws.
+class CapturedStderr
+{
+public:
+  CapturedStderr() : previous_(std::cerr.rdbuf(text_.rdbuf())) {}
+  ~CapturedStderr() { std::cerr.rdbuf(previous_); }
+  CapturedStderr(const CapturedStderr &) = delete;
+  CapturedStderr &operator=(const CapturedStderr &) = delete;
+  /// muparser's message and position, "missing parenthesis at position 9"; empty if none.
+  std::string reason() const
+  {
+    auto field = [&](const std::string &name) {
+      const std::string all = text_.str();
+      const auto at = all.find(name + ":");
+      if (at == std::string::npos) return std::string();
+      const auto open = all.find('<', at), close = all.find('>', open);
+      return open == std::string::npos || close == std::string::npos ? std::string() : all.substr(open + 1, close - open - 1);
+    };
+    std::string message = field("Message");
+    if (message.empty()) return message;
+    message[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(message[0])));
+    while (!message.empty() && (message.back() == '.' || message.back() == ' ')) message.pop_back();
+    const std::string position = field("Position");
+    return position.empty() || message.find("position") != std::string::npos ? message
+                                                                             : message + " at position " + position;
+  }
+
+private:
+  std::ostringstream text_;
+  std::streambuf *previous_;
+};
+} // namespace
+
+template <int dim>
+std::shared_ptr<dealii::FunctionParser<dim>> parse_formulas(const std::string &file, const std::string &entry,
+                                                           const std::string &variables, const std::string &text,
+                                                           const std::vector<std::string> &components,
+                                                           const std::map<std::string, double> &constants,
+                                                           const std::string &allowed)
+{
+  auto f = std::make_shared<dealii::FunctionParser<dim>>(static_cast<unsigned>(components.size()));
+  const std::string what = components.size() == 1 ? "'" + text + "' is not a valid formula"
+                                                  : "'" + text + "' is not a valid list of " +
+                                                      std::to_string(components.size()) + " formulas";
+  const CapturedStderr diagnosis;
+  try
+    {
+      f->initialize(variables, text, constants);
+    }
+  catch (const std::exception &)
+    {
+      const std::string why = diagnosis.reason();
+      refuse(file, entry, what + (why.empty() ? "" : " (" + why + ")"), allowed);
+    }
+  // muparser compiles lazily and finds an undefined name only when it evaluates: each component
+  // once, at the origin.
+  for (std::size_t k = 0; k < components.size(); ++k)
+    try
+      {
+        (void)f->value(dealii::Point<dim>(), static_cast<unsigned>(k));
+      }
+    catch (const std::exception &)
+      {
+        const std::string why = diagnosis.reason();
+        refuse(file, entry,
+               (components.size() == 1 ? what : "'" + text + "': its " + components[k] + " formula is not valid") +
+                 (why.empty() ? "" : " (" + why + ")"),
+               allowed);
+      }
+  return f;
+}
+template std::shared_ptr<dealii::FunctionParser<1>> parse_formulas<1>(
+  const std::string &, const std::string &, const std::string &, const std::string &, const std::vector<std::string> &,
+  const std::map<std::string, double> &, const std::string &);
+template std::shared_ptr<dealii::FunctionParser<2>> parse_formulas<2>(
+  const std::string &, const std::string &, const std::string &, const std::string &, const std::vector<std::string> &,
+  const std::map<std::string, double> &, const std::string &);
+
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,
                                       const std::string &variable, const std::map<std::string, double> &constants,
                                       double probe_value)
 {
-  auto f = std::make_shared<dealii::FunctionParser<1>>(1);
   std::string names;
   for (const auto &[k, v] : constants) names += (names.empty() ? "" : ", ") + k;
   const std::string allowed = "a muparser expression in " + variable + " (constants " + names + ")";
-  double v = 0;
-  try
-    {
-      f->initialize(variable, text, constants);
-      v = f->value(dealii::Point<1>(probe_value));
-    }
-  catch (const std::exception &)
-    {
-      refuse(file, entry, "'" + text + "' is not a valid formula", allowed);
-    }
+  const auto f = parse_formulas<1>(file, entry, variable, text, {variable}, constants, allowed);
+  const double v = f->value(dealii::Point<1>(probe_value));
   if (!std::isfinite(v))
     refuse(file, entry, "'" + text + "' is not finite at " + variable + " = " + str(probe_value), allowed);
   return [f](double a) { return f->value(dealii::Point<1>(a)); };
@@ -96,11 +168,16 @@ CsvTable time_series_table(const std::string &file, const std::string &entry, co
 {
   if (name.empty()) refuse(file, entry, "is empty", "the path of a CSV file");
   const std::string case_dir = std::filesystem::path(file).parent_path().string();
-  const std::string path = std::filesystem::path(name).is_absolute() || case_dir.empty() ? name : case_dir + "/" + name;
+  const bool absolute = std::filesystem::path(name).is_absolute();
+  const std::string path = absolute || case_dir.empty() ? name : case_dir + "/" + name;
+  // Where a relative path was looked for (a --set value too is relative to the case file).
+  const std::string looked_for = absolute ? "" : " (taken relative to the case file's folder: " + path + ")";
+  const std::string allowed = "a CSV file of numbers (t, value)";
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) refuse(file, entry, "is '" + name + "', which does not exist" + looked_for, allowed);
   // Not a FIFO or a device, which would block the reading.
-  if (!std::filesystem::is_regular_file(path))
-    refuse(file, entry, "is '" + name + "', which is not a file (taken relative to the case file's folder: " + path + ")",
-           "a CSV file of numbers (t, value)");
+  if (!std::filesystem::is_regular_file(path, ec))
+    refuse(file, entry, "is '" + name + "', which is not a file" + looked_for, allowed);
   try
     {
       CsvTable t = read_csv_table(path);
@@ -114,12 +191,7 @@ CsvTable time_series_table(const std::string &file, const std::string &entry, co
     }
   catch (const std::exception &e)
     {
-      std::error_code ec;
-      const auto where = std::filesystem::weakly_canonical(path, ec);
-      refuse(file, entry,
-             std::string("cannot be used: ") + e.what() + " (the path '" + name +
-               "' is taken relative to the case file's folder: " + (ec ? path : where.string()) + ")",
-             "a CSV file of numbers (t, value)");
+      refuse(file, entry, "is '" + name + "', which cannot be used" + looked_for + ": " + e.what(), allowed);
     }
 }
 
@@ -573,10 +645,32 @@ void check_case_text(const std::string &path, CaseTextScan &state)
   });
 }
 
-void check_case_text(const std::string &path)
+/// check_case_text of a case file; returns where each entry is set (entry -> file, line).
+std::map<std::string, std::pair<std::string, int>> check_case_text(const std::string &path)
 {
   CaseTextScan state;
   check_case_text(path, state);
+  return state.set_where;
+}
+
+/// A refusal of the readers, "case file 'P': entry 'E' ...", with the file and line where E is set
+/// ("case file 'F', line N: entry 'E' ..."), as the syntax messages give them; unchanged where
+/// the file does not set E (a default) or a --set does (main.cc then names the --set).
+std::string with_line_of_entry(const std::string &message, const std::string &path,
+                               const std::map<std::string, std::pair<std::string, int>> &set_where,
+                               const std::vector<Override> &overrides)
+{
+  const std::string prefix = "case file '" + path + "': entry '";
+  if (message.rfind(prefix, 0) != 0) return message;
+  const auto close = message.find('\'', prefix.size());
+  if (close == std::string::npos) return message;
+  const std::string entry = message.substr(prefix.size(), close - prefix.size());
+  const auto it = set_where.find(entry);
+  if (it == set_where.end()) return message;
+  for (const Override &o : overrides)
+    if (o.path == entry) return message;
+  return "case file '" + it->second.first + "', line " + std::to_string(it->second.second) + ": " +
+         message.substr(prefix.size() - std::string("entry '").size());
 }
 
 /// Refuses a number in a Double entry (or in a list of them) that strtod cannot hold: deal.II's
@@ -641,7 +735,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     std::ifstream probe(path);
     if (!probe) throw InputError("case file '" + path + "' cannot be read");
   }
-  check_case_text(path);
+  const auto set_where = check_case_text(path);
   CaseFile cf;
   Impl &d = *cf.impl_;
   d.path = path;
@@ -732,46 +826,54 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
   }
 
   // The resolved values (the readers below only read them): checked here, recorded for run.json.
-  d.tree = parameter_tree(prm);
-  check_number_range(path, d.tree);
+  // A refusal names the line that sets the entry.
+  try
+    {
+      d.tree = parameter_tree(prm);
+      check_number_range(path, d.tree);
 
-  RunSettings &s = d.settings;
-  s.solver = solver;
-  prm.enter_subsection("Case");
-  s.name = prm.get("Name");
-  s.description = prm.get("Description");
-  s.source = prm.get("Source");
-  prm.leave_subsection();
-  prm.enter_subsection("Time");
-  s.end_time = prm.get_double("End time");
-  s.probe_interval = prm.get_double("Probe interval");
-  s.snapshot_interval = prm.get_double("Snapshot interval");
-  s.checkpoint_interval = prm.get_double("Checkpoint interval");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  s.output_directory = prm.get("Directory");
-  prm.leave_subsection();
+      RunSettings &s = d.settings;
+      s.solver = solver;
+      prm.enter_subsection("Case");
+      s.name = prm.get("Name");
+      s.description = prm.get("Description");
+      s.source = prm.get("Source");
+      prm.leave_subsection();
+      prm.enter_subsection("Time");
+      s.end_time = prm.get_double("End time");
+      s.probe_interval = prm.get_double("Probe interval");
+      s.snapshot_interval = prm.get_double("Snapshot interval");
+      s.checkpoint_interval = prm.get_double("Checkpoint interval");
+      prm.leave_subsection();
+      prm.enter_subsection("Output");
+      s.output_directory = prm.get("Directory");
+      prm.leave_subsection();
 
-  using internal::refuse;
-  using internal::str;
-  // The runs compare times to 1e-12 s, and step their output times by summing the intervals: a
-  // shorter run, or an interval too small to move the sum, would never end.
-  if (!(s.end_time >= 1e-9))
-    refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration of at least 1e-9 s");
-  if (!(s.probe_interval > 0))
-    refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
-  const std::pair<const char *, double> intervals[3] = {{"Time/Probe interval", s.probe_interval},
-                                                        {"Time/Snapshot interval", s.snapshot_interval},
-                                                        {"Time/Checkpoint interval", s.checkpoint_interval}};
-  for (const auto &[entry, interval] : intervals)
-    if (interval > 0 && interval < 1e-9 * s.end_time)
-      refuse(path, entry, "is " + str(interval) + " s, more than 1e9 outputs over the " + str(s.end_time) + " s run",
-             "0 (none; not for the probes) or at least End time x 1e-9 = " + str(1e-9 * s.end_time) + " s");
-  if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
-    refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
+      using internal::refuse;
+      using internal::str;
+      // The runs compare times to 1e-12 s, and step their output times by summing the intervals: a
+      // shorter run, or an interval too small to move the sum, would never end.
+      if (!(s.end_time >= 1e-9))
+        refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration of at least 1e-9 s");
+      if (!(s.probe_interval > 0))
+        refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
+      const std::pair<const char *, double> intervals[3] = {{"Time/Probe interval", s.probe_interval},
+                                                            {"Time/Snapshot interval", s.snapshot_interval},
+                                                            {"Time/Checkpoint interval", s.checkpoint_interval}};
+      for (const auto &[entry, interval] : intervals)
+        if (interval > 0 && interval < 1e-9 * s.end_time)
+          refuse(path, entry, "is " + str(interval) + " s, more than 1e9 outputs over the " + str(s.end_time) + " s run",
+                 "0 (none; not for the probes) or at least End time x 1e-9 = " + str(1e-9 * s.end_time) + " s");
+      if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
+        refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 
-  d.config = hooks->read(prm, path, s);
-  d.derived = hooks->derived(d.config);
+      d.config = hooks->read(prm, path, s);
+      d.derived = hooks->derived(d.config);
+    }
+  catch (const InputError &e)
+    {
+      throw InputError(with_line_of_entry(e.what(), path, set_where, overrides));
+    }
   return cf;
 }
 

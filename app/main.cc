@@ -211,10 +211,12 @@ int main(int argc, char **argv)
       const CaseFile cf = CaseFile::load(path, parse_overrides(sets));
       if (*check)
         {
+          // The initial state too, so that a case `check` calls valid is not refused by `run`
+          // (built first: a refused case prints only the refusal).
+          const std::string initial_state = check_case_setup(cf);
           std::cout << cf.describe();
           for (const std::string &note : cf.settings().notes) std::cout << "note: " << note << '\n';
-          // The initial state too, so that a case `check` calls valid is not refused by `run`.
-          std::cout << check_case_setup(cf) << '\n';
+          std::cout << initial_state << '\n';
           std::cout << "ok: " << path << " is a valid case\n";
           return 0;
         }
@@ -235,7 +237,9 @@ int main(int argc, char **argv)
       // A refused value that a --set gave (in the case file's checks or the runner's): say so.
       // Not for a message about a line of the file (read before the --set entries are applied).
       std::string msg = e.what();
-      const bool about_a_line = msg.rfind("case file '", 0) == 0 && msg.find("', line ") != std::string::npos;
+      // "case file 'F', line N: ..." (not a line of a CSV file the message quotes).
+      const bool about_a_line = msg.rfind("case file '", 0) == 0 && msg.find('\'', 11) != std::string::npos &&
+                                msg.compare(msg.find('\'', 11), 8, "', line ") == 0;
       for (const auto &text : sets)
         {
           const auto eq = text.find('=');

@@ -7,6 +7,7 @@
 #include "fnpt/config.h"
 #include "waves/wavemaker.h"
 
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <functional>
@@ -35,6 +36,16 @@ void declare(dealii::ParameterHandler &prm, const std::string &name, const std::
 std::string trim(const std::string &s);
 /// The non-blank items of a `sep`-separated list, each trimmed.
 std::vector<std::string> split(const std::string &s, char sep);
+/// A deal.II FunctionParser of the components of `text` (separated by ';') in `variables`:
+/// refused, naming the entry and giving muparser's reason (which deal.II would print to the
+/// terminal), if it does not parse or a component cannot be evaluated at the origin (an
+/// undefined name). `components` names them in the messages ({"u", "w"}).
+template <int dim>
+std::shared_ptr<dealii::FunctionParser<dim>> parse_formulas(const std::string &file, const std::string &entry,
+                                                           const std::string &variables, const std::string &text,
+                                                           const std::vector<std::string> &components,
+                                                           const std::map<std::string, double> &constants,
+                                                           const std::string &allowed);
 /// A muparser formula of one variable (deal.II FunctionParser), refused with the entry's name if it
 /// does not parse or is not finite at `probe_value`.
 std::function<double(double)> formula(const std::string &file, const std::string &entry, const std::string &text,

@@ -612,52 +612,13 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
 
   // Formulas.
   if (!region.empty())
-    {
-      auto f = std::make_shared<dealii::FunctionParser<2>>(1);
-      try
-        {
-          f->initialize("x,z", region, formula_constants(c.gravity));
-        }
-      catch (const std::exception &)
-        {
-          refuse(file, "Geometry/Fluid/Region", "'" + region + "' is not a valid formula",
-                 "a muparser expression in x and z (constants pi, g)");
-        }
-      // muparser compiles lazily: evaluate once so that a bad formula is refused here.
-      try
-        {
-          (void)f->value(dealii::Point<2>(0.0, 0.0));
-        }
-      catch (const std::exception &)
-        {
-          refuse(file, "Geometry/Fluid/Region", "'" + region + "' is not a valid formula",
-                 "a muparser expression in x and z (constants pi, g)");
-        }
-      c.fluid_region = FormulaRegion{f};
-    }
+    c.fluid_region = FormulaRegion{parse_formulas<2>(file, "Geometry/Fluid/Region", "x,z", region, {"region"},
+                                                     formula_constants(c.gravity),
+                                                     "a muparser expression in x and z (constants pi, g)")};
   {
-    auto f = std::make_shared<dealii::FunctionParser<2>>(2);
-    try
-      {
-        f->initialize("x,z", velocity, formula_constants(c.gravity));
-      }
-    catch (const std::exception &)
-      {
-        refuse(file, "Geometry/Fluid/Initial velocity", "'" + velocity + "' is not a valid pair of formulas",
-               "'u(x,z); w(x,z)', two muparser expressions separated by ';'");
-      }
-    // muparser finds an undefined name only when it evaluates: both formulas, at one point.
-    for (unsigned k = 0; k < 2; ++k)
-      try
-        {
-          (void)f->value(dealii::Point<2>(0.0, 0.0), k);
-        }
-      catch (const std::exception &)
-        {
-          refuse(file, "Geometry/Fluid/Initial velocity",
-                 "'" + velocity + "': its " + (k == 0 ? "u" : "w") + " formula is not valid",
-                 "'u(x,z); w(x,z)', two muparser expressions separated by ';' (constants pi, g)");
-        }
+    const auto f = parse_formulas<2>(file, "Geometry/Fluid/Initial velocity", "x,z", velocity, {"u", "w"},
+                                     formula_constants(c.gravity),
+                                     "'u(x,z); w(x,z)', two muparser expressions separated by ';' (constants pi, g)");
     c.initial_velocity = [f](double x, double z, double &u, double &w) {
       const dealii::Point<2> p(x, z);
       u = f->value(p, 0);

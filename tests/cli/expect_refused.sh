@@ -14,6 +14,11 @@ fi
 if ! grep -qF -- "$expected" <<<"$msg"; then
   echo "FAIL: message does not name '$expected'"; status=1
 fi
+# The program's own message, not a library's dump beside it (muparser's "Errc: <11>"), and for
+# `check` not the parameter listing of a case it refuses.
+if grep -qE '^(Message|Formula|Token|Position|Errc): |^Case/Name = ' <<<"$msg"; then
+  echo "FAIL: a library's diagnostic or the parameter listing beside the refusal"; status=1
+fi
 if [ -d "$out/runs" ]; then
   echo "FAIL: an output folder was created for refused input"; status=1
 fi
