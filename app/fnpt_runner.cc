@@ -427,7 +427,8 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           min_jacobian = std::min(min_jacobian, report.min_jacobian);
           if (report.status == fnpt::MonitorStatus::warning && warned == 0)
             {
-              out.log("warning: " + report.message + " (further warnings are in run.json)");
+              out.log("warning: " + report.message +
+                      " (the first one; steps.csv has the monitor's figures at every step, run.json their extremes)");
               warned = 1;
             }
           const bool stop = report.status == fnpt::MonitorStatus::breaking && cfg.monitor.stop_on_breaking;

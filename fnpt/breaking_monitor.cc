@@ -233,8 +233,9 @@ MonitorReport BreakingMonitor::update(const SurfaceView &s)
       msg << "2dx (sawtooth) content " << r.value << " > " << c_.sawtooth_warn << " at t = " << s.time << " s";
     }
   r.message = msg.str();
+  // The first report that is not ok, warning or breaking (the run keeps the breaking one apart:
+  // run.json "breaking").
   if (r.status != MonitorStatus::ok && first_warning_.status == MonitorStatus::ok) first_warning_ = r;
-  if (r.status == MonitorStatus::breaking && first_warning_.status != MonitorStatus::breaking) first_warning_ = r;
   return r;
 }
 

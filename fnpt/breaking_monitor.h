@@ -58,7 +58,8 @@ public:
 
   MonitorReport update(const SurfaceView &s);
 
-  /// The first warning and the breaking detection so far (status ok if none).
+  /// The first report that was not ok: a warning, or the breaking prediction where none came first
+  /// (status ok if none).
   const MonitorReport &first_warning() const { return first_warning_; }
 
   /// Adds what the monitor remembers (the crest tracks, the largest amplitudes, the first
