@@ -313,7 +313,7 @@ std::optional<Checkpoint> checkpoint_to_resume(const CaseFile &cf, const RunOpti
   return ck;
 }
 
-std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
+std::vector<std::string> check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
                          const std::vector<std::string> &probe_names, double t,
                          const std::vector<std::pair<std::string, std::string>> &other_csv)
 {
@@ -324,9 +324,14 @@ std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::st
     throw InputError("case file '" + cf.path() + "': entry 'Time/End time' is " + std::to_string(cf.settings().end_time) +
                      " s, not after the checkpoint's t = " + std::to_string(t) +
                      " s (--resume continues to a later end time)");
-  if (ck.version == program_version()) return {};
-  return "note: the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
-         ": the run goes on, but not bit for bit as the stopped one would have";
+  std::vector<std::string> notes;
+  if (ck.version != program_version())
+    notes.push_back("the checkpoint was written by hyflume " + ck.version + ", this is " + program_version() +
+                    ": the run goes on, but not bit for bit as the stopped one would have");
+  if (!(cf.settings().checkpoint_interval > 0))
+    notes.push_back("Time/Checkpoint interval is 0 here: no checkpoints along the way; the checkpoint is written "
+                    "again when this part ends or is interrupted");
+  return notes;
 }
 
 InputError checkpoint_misfit(const std::string &dir, const std::string &what)

@@ -40,9 +40,10 @@ std::optional<Checkpoint> checkpoint_to_resume(const CaseFile &cf, const RunOpti
 
 /// Once the solver has taken the checkpoint's state at time t: refuses an end time not after t,
 /// and a probes.csv in `dir` without this case's columns, or any of `other_csv` (file name in
-/// `dir`, header) missing or with another header (InputError). Returns the note for the log when
-/// the checkpoint was written by another program version (empty if not).
-std::string check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
+/// `dir`, header) missing or with another header (InputError). Returns the notes on the resumed
+/// run (run.json "notes" and the log): a checkpoint written by another program version, and a
+/// resumed run without checkpoints of its own.
+std::vector<std::string> check_resume(const CaseFile &cf, const Checkpoint &ck, const std::string &dir,
                          const std::vector<std::string> &probe_names, double t,
                          const std::vector<std::pair<std::string, std::string>> &other_csv = {});
 /// The refusal of a checkpoint in `dir` whose state does not fit the case (`what`: why).

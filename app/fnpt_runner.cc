@@ -213,7 +213,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
     f("run_mpi_ranks", ranks);
   };
   std::optional<Checkpoint> resumed = checkpoint_to_resume(cf, opt, run_dir);
-  std::string resume_note;
+  std::vector<std::string> notes = rs.notes; // the case's, then the resumed run's
   if (resumed)
     {
       const fnpt::SavedState saved{resumed->arrays, resumed->scalars, resumed->texts};
@@ -228,12 +228,13 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
           throw checkpoint_misfit(run_dir, e.what());
         }
       // Read only, on every rank alike: a refusal stops them all before anything is written.
-      resume_note = check_resume(cf, *resumed, run_dir, probe_names(cfg), tank->time(), {{"steps.csv", steps_header}});
+      for (std::string &note : check_resume(cf, *resumed, run_dir, probe_names(cfg), tank->time(), {{"steps.csv", steps_header}}))
+        notes.push_back(std::move(note));
       if (ranks != fnpt::mpi_size())
         {
-          resume_note += std::string(resume_note.empty() ? "note: " : "; ") + "the checkpoint was written on " +
-                         num(ranks) + " MPI rank(s), this run has " + std::to_string(fnpt::mpi_size()) +
-                         ": with amg or a distributed mesh it goes on to the solver's tolerance, not bit for bit";
+          notes.push_back("the checkpoint was written on " + num(ranks) + " MPI rank(s), this run has " +
+                          std::to_string(fnpt::mpi_size()) +
+                          ": with amg or a distributed mesh it goes on to the solver's tolerance, not bit for bit");
           ranks = fnpt::mpi_size();
         }
     }
@@ -263,6 +264,7 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
   SnapshotWriter fields(dir, field_layout());
 
   nlohmann::json run = run_record(cf);
+  run["notes"] = notes;
   run["derived"] = {{"time_step", tank->time_step()},
                     {"reference_period", cfg.reference_period},
                     {"reference_wave_speed", cfg.reference_wave_speed},
@@ -293,17 +295,13 @@ int run_fnpt_case(const CaseFile &cf, const RunOptions &opt)
        << cfg.cells_x << " x " << cfg.cells_z << " Q" << cfg.fe_degree << " cells, " << tank->n_dofs()
        << " dofs, dt = " << tank->time_step() << " s (omega_max dt = " << num(omega_max_dt) << "), output " << dir;
   out.log(head.str());
-  for (const std::string &note : rs.notes) out.log("note: " + note);
+  for (const std::string &note : notes) out.log("note: " + note);
   if (cfg.tank_motion.enabled) out.log("tank motion " + cfg.tank_motion.description + " (solved in the tank frame)");
   for (const auto &zone : cfg.relaxation) out.log(zone.description);
   if (resumed)
     {
       out.log("resumed from " + (std::filesystem::path(run_dir) / checkpoint_file_name).string() + " at t = " +
               num(t_start) + " s, step " + std::to_string(tank->steps()));
-      if (!resume_note.empty()) out.log(resume_note);
-      if (!(rs.checkpoint_interval > 0))
-        out.log("note: Time/Checkpoint interval is 0 here: no checkpoints along the way; the checkpoint is "
-                "written again when this part ends or is interrupted");
     }
 
   std::string initial_output_failure;

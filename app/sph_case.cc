@@ -790,6 +790,11 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
                    "'x0, z0, x1, z1' with distinct end points");
         }
     }
+  if (c.shifting && c.shifting_in_continuity && !c.shifts_in_continuity())
+    settings.notes.push_back(std::string("the continuity equation does not see the particle shifts (SPH/Shifting in "
+                                         "continuity needs the symplectic integrator and Delta > 0; here ") +
+                             (c.integrator == sph::TimeIntegrator::rk4 ? "the integrator is rk4" : "Delta = 0") +
+                             "; shifting strength " + str(c.shifting_strength) + "; docs/theory.md, Particle shifting)");
   return c;
 }
 

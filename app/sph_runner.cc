@@ -152,7 +152,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   // anything is written.
   const std::string checkpoint_path = (std::filesystem::path(dir) / checkpoint_file_name).string();
   const std::string parameters_text = cf.parameters_json().dump();
-  std::string resume_note;
+  std::vector<std::string> notes = rs.notes; // the case's, then the resumed run's
   if (const auto ck = checkpoint_to_resume(cf, opt, dir))
     {
       try
@@ -163,7 +163,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
         {
           throw checkpoint_misfit(dir, e.what());
         }
-      resume_note = check_resume(cf, *ck, dir, sim->probe_names(), sim->time());
+      for (std::string &note : check_resume(cf, *ck, dir, sim->probe_names(), sim->time())) notes.push_back(std::move(note));
     }
   const double t_start = sim->time();
   // A resumed run's counters go on from the checkpoint's; its rates are those of this session.
@@ -176,6 +176,7 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
   const auto &cfg = sim->config();
 
   nlohmann::json run = run_record(cf);
+  run["notes"] = notes;
   run["derived"] = {{"sound_speed", cfg.sound_speed},
                     {"smoothing_length", cfg.smoothing_length()},
                     {"support_radius", cfg.support_radius()},
@@ -199,21 +200,12 @@ int run_sph_case(const CaseFile &cf, const RunOptions &opt)
        << ps.n_fluid << " fluid + " << ps.n_wall << " wall particles, c0 = " << cfg.sound_speed
        << " m/s, h = " << cfg.smoothing_length() << " m, " << threads << " thread(s), output " << dir;
   out.log(head.str());
-  for (const std::string &note : rs.notes) out.log("note: " + note);
-  if (cfg.shifting && cfg.shifting_in_continuity && !cfg.shifts_in_continuity())
-    out.log(std::string("note: the continuity equation does not see the particle shifts (SPH/Shifting in "
-                        "continuity needs the symplectic integrator and Delta > 0; here ") +
-            (cfg.integrator == sph::TimeIntegrator::rk4 ? "the integrator is rk4" : "Delta = 0") +
-            "; shifting strength " + std::to_string(cfg.shifting_strength) + "; docs/theory.md, Particle shifting)");
+  for (const std::string &note : notes) out.log("note: " + note);
 
   if (opt.resume)
     {
       out.log("resumed from " + checkpoint_path + " at t = " + std::to_string(t_start) + " s, step " +
               std::to_string(sim->statistics().steps));
-      if (!resume_note.empty()) out.log(resume_note);
-      if (!(rs.checkpoint_interval > 0))
-        out.log("note: Time/Checkpoint interval is 0 here: no checkpoints along the way; the checkpoint is "
-                "written again when this part ends or is interrupted");
       out.continue_probes(sim->probe_names(), t_start);
       snapshots.continue_series(t_start);
     }

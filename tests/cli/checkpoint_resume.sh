@@ -55,6 +55,10 @@ run --out "$work/noint" --set "Time/End time=0.1" > "$work/noint.log" 2>&1 || fa
 "$hyflume" run "$cases/tiny_dambreak.prm" --threads 2 --out "$work/noint" --set "Time/End time=0.2" --resume \
   > "$work/noint2.log" 2>&1 || fail "resume to 0.2 s without an interval exited $?"
 grep -q "no checkpoints along the way" "$work/noint2.log" || fail "the resume without an interval does not say so"
+/usr/bin/python3 -c "
+import json
+assert any('no checkpoints along the way' in n for n in json.load(open('$work/noint/run.json'))['notes'])
+" || fail "run.json of the resume without an interval does not note it"
 run --out "$work/noint" --set "Time/End time=0.3" --resume > "$work/noint3.log" 2>&1 || fail "second resume exited $?"
 grep -q "at t = 0.2" "$work/noint3.log" || fail "the second resume did not go on from 0.2 s: $(grep resumed "$work/noint3.log")"
 cmp "$work/ref/probes.csv" "$work/noint/probes.csv" || fail "two resumes, the first without an interval: probes.csv differs"
