@@ -291,9 +291,10 @@ void declare_common(ParameterHandler &prm)
   std::string names, doc = "Which solver runs the case:";
   for (const auto &s : internal::solver_hooks())
     {
+      doc += std::string(names.empty() ? " " : "; ") + s.name + " (" + s.description + ")";
       names += (names.empty() ? "" : "|") + std::string(s.name);
-      doc += std::string(" ") + s.name + " (" + s.description + ");";
     }
+  doc += ".";
   declare(prm, "Solver", "sph", Patterns::Selection(names), "-", doc);
   prm.leave_subsection();
 

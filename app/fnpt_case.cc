@@ -82,8 +82,9 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   prm.leave_subsection();
   prm.enter_subsection("Time stepping");
   declare(prm, "Time step", "0", Patterns::Double(0), "s",
-          "Step of the classical RK4 scheme; 0: Reference period / Steps per period, capped at 0.6 of the "
-          "RK4 stability bound 2 sqrt(2)/sqrt(g lambda_max), lambda_max = 5.2/dx_node (design notes §1.7).");
+          "Step of the integrator; 0: Reference period / Steps per period, capped at 0.6 of the integrator's "
+          "stability bound (RK4: 2 sqrt(2)/sqrt(g lambda_max), ABM4: 0.8/sqrt(g lambda_max), lambda_max = "
+          "5.2/dx_node; design notes §1.7).");
   declare(prm, "Steps per period", "50", Patterns::Double(4), "-",
           "Steps per Reference period when Time step = 0 (RK4 phase error (omega dt)^4/120 per step).");
   declare(prm, "Reference period", "0", Patterns::Double(0), "s",
@@ -140,7 +141,7 @@ void declare_fnpt_parameters(ParameterHandler &prm)
   declare(prm, "Spectrum", "jonswap", Patterns::Selection("jonswap|bretschneider"), "-", "irregular: spectrum.");
   declare(prm, "Significant wave height", "0.1", Patterns::Double(0), "m", "irregular: Hm0.");
   declare(prm, "Peak period", "2", Patterns::Double(0), "s", "irregular: Tp.");
-  declare(prm, "Peak enhancement", "3.3", Patterns::Double(1, 10), "-", "irregular, jonswap: gamma.");
+  declare(prm, "Peak enhancement", "3.3", Patterns::Double(1, 20), "-", "irregular, jonswap: gamma.");
   declare(prm, "Components", "256", Patterns::Integer(1, 100000), "-", "irregular: number of frequencies.");
   declare(prm, "Seed", "1", Patterns::Integer(0), "-", "irregular: seed of the random phases.");
   declare(prm, "Frequency band", "0.5, 3", Patterns::List(Patterns::Double(0), 2, 2, ","), "-",

@@ -198,7 +198,9 @@ int main(int argc, char **argv)
             {
               const double t = k * ref_dt;
               const auto s = f->sample(ref_x, ref_z, t);
-              std::cout << t << ',' << f->elevation(ref_x, t) << ',' << s.u << ',' << s.w << ',' << s.p << '\n';
+              // + 0.0 turns a negative zero (printed "-0") into 0.
+              std::cout << t << ',' << f->elevation(ref_x, t) + 0.0 << ',' << s.u + 0.0 << ',' << s.w + 0.0 << ','
+                        << s.p + 0.0 << '\n';
             }
           return 0;
         }

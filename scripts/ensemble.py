@@ -203,7 +203,7 @@ def main():
         for r in rows:
             f.write(",".join(str(x) if isinstance(x, str) else f"{x:.10g}" for x in r) + "\n")
 
-    window = f"{a.t0 if a.t0 is not None else 'start'} to {a.t1 if a.t1 is not None else 'end'} s"
+    window = (f"{a.t0 if a.t0 is not None else 0:g} s to " + (f"{a.t1:g} s" if a.t1 is not None else "the end of the runs"))
     print(f"{len(ok)} of {len(runs)} runs ran through ({entry} = {base:.10g} x (1 + k 1e-9)); window {window}")
     print(f"{'column':>16} {'largest: median':>16} {'[smallest, largest]':>28} {'mean: median':>14} {'[smallest, largest]':>28}  runs")
     for name in names:

@@ -21,7 +21,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def amplitude_spectrum(t, y, t0=None, t1=None):
     """(omega, amplitude) of y(t) resampled uniformly on [t0, t1]: a sinusoid of amplitude A gives
-    a peak of height A (Hann window, coherent gain corrected)."""
+    a peak of height A (Hann window, coherent gain corrected). The FFT is zero-padded to eight
+    times the window, so that the peak of a sinusoid between two bins of the window is read
+    within 0.3 % of A (without padding, the Hann window reads it up to 15 % low)."""
     m = np.isfinite(y) & (t >= (t0 if t0 is not None else t[0])) & (t <= (t1 if t1 is not None else t[-1]))
     tt, yy = t[m], y[m]
     if len(tt) < 8:
@@ -30,8 +32,9 @@ def amplitude_spectrum(t, y, t0=None, t1=None):
     tu = np.arange(tt[0], tt[-1], dt)
     yu = np.interp(tu, tt, yy)
     w = np.hanning(len(yu))
-    amp = 2 * np.abs(np.fft.rfft((yu - yu.mean()) * w)) / w.sum()
-    return 2 * np.pi * np.fft.rfftfreq(len(yu), dt), amp
+    n = 8 * len(yu)
+    amp = 2 * np.abs(np.fft.rfft((yu - yu.mean()) * w, n)) / w.sum()
+    return 2 * np.pi * np.fft.rfftfreq(n, dt), amp
 
 
 def main():
