@@ -44,6 +44,18 @@ void refuse(const std::string &file, const std::string &entry, const std::string
   throw InputError(msg);
 }
 
+void refuse(const std::string &file, const std::vector<std::string> &entries, const std::string &what,
+            const std::string &allowed)
+{
+  if (entries.size() == 1) refuse(file, entries[0], what, allowed);
+  std::string names;
+  for (std::size_t k = 0; k < entries.size(); ++k)
+    names += (k == 0 ? "'" : k + 1 == entries.size() ? " and '" : ", '") + entries[k] + "'";
+  std::string msg = "case file '" + file + "': entries " + names + " " + what;
+  if (!allowed.empty()) msg += "; allowed: " + allowed;
+  throw InputError(msg);
+}
+
 std::string trim(const std::string &s)
 {
   // Any whitespace, as deal.II's Utilities::trim (a CRLF file's '\r' too).
@@ -172,7 +184,7 @@ CsvTable time_series_table(const std::string &file, const std::string &entry, co
   const std::string path = absolute || case_dir.empty() ? name : case_dir + "/" + name;
   // Where a relative path was looked for (a --set value too is relative to the case file).
   const std::string looked_for = absolute ? "" : " (taken relative to the case file's folder: " + path + ")";
-  const std::string allowed = "a CSV file of numbers (t, value)";
+  const std::string allowed = "a CSV file of numbers, a time t [s] and a value in each row";
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) refuse(file, entry, "is '" + name + "', which does not exist" + looked_for, allowed);
   // Not a FIFO or a device, which would block the reading.
@@ -181,6 +193,19 @@ CsvTable time_series_table(const std::string &file, const std::string &entry, co
   try
     {
       CsvTable t = read_csv_table(path);
+      // What every interpolated series needs (waves::TabulatedSignal): a time and a value in
+      // each row, two rows or more, the times increasing.
+      if (t.columns.size() < 2)
+        refuse(file, entry, "is '" + name + "', which has " + std::to_string(t.columns.size()) + " column(s)", allowed);
+      const std::vector<double> &times = t.columns[0];
+      if (times.size() < 2)
+        refuse(file, entry, "is '" + name + "', which has " + std::to_string(times.size()) + " row(s) of numbers",
+               "at least two rows (t, value)");
+      for (std::size_t k = 1; k < times.size(); ++k)
+        if (!(times[k] > times[k - 1]))
+          refuse(file, entry, "is '" + name + "', whose row " + std::to_string(k + 1) + " of numbers (t = " + str(times[k]) +
+                                " s) does not come after the one before it (t = " + str(times[k - 1]) + " s)",
+                 "rows in increasing time");
       // The motion holds its first row before the series starts and its last after it ends.
       const double t0 = t.columns[0].front(), t1 = t.columns[0].back();
       if (t0 > 0 || t1 < settings.end_time)
@@ -188,6 +213,10 @@ CsvTable time_series_table(const std::string &file, const std::string &entry, co
                                  " s of the run's 0 to " + str(settings.end_time) +
                                  " s; outside that the motion holds its first or last row");
       return t;
+    }
+  catch (const InputError &)
+    {
+      throw;
     }
   catch (const std::exception &e)
     {
@@ -654,25 +683,7 @@ std::map<std::string, std::pair<std::string, int>> check_case_text(const std::st
   return state.set_where;
 }
 
-/// A refusal of the readers, "case file 'P': entry 'E' ...", with the file and line where E is set
-/// ("case file 'F', line N: entry 'E' ..."), as the syntax messages give them; unchanged where
-/// the file does not set E (a default) or a --set does (main.cc then names the --set).
-std::string with_line_of_entry(const std::string &message, const std::string &path,
-                               const std::map<std::string, std::pair<std::string, int>> &set_where,
-                               const std::vector<Override> &overrides)
-{
-  const std::string prefix = "case file '" + path + "': entry '";
-  if (message.rfind(prefix, 0) != 0) return message;
-  const auto close = message.find('\'', prefix.size());
-  if (close == std::string::npos) return message;
-  const std::string entry = message.substr(prefix.size(), close - prefix.size());
-  const auto it = set_where.find(entry);
-  if (it == set_where.end()) return message;
-  for (const Override &o : overrides)
-    if (o.path == entry) return message;
-  return "case file '" + it->second.first + "', line " + std::to_string(it->second.second) + ": " +
-         message.substr(prefix.size() - std::string("entry '").size());
-}
+
 
 /// Refuses a number in a Double entry (or in a list of them) that strtod cannot hold: deal.II's
 /// pattern accepts 1e-320, but reading it fails (a subnormal), and the failure would name no entry.
@@ -699,6 +710,77 @@ void check_number_range(const std::string &path, const nlohmann::ordered_json &t
 }
 
 } // namespace
+
+std::string locate_refusal(const std::string &message, const std::string &case_path,
+                           const std::vector<std::string> &sets)
+{
+  // "case file 'F', line N: ..." is located already (not a line of a CSV file the message quotes).
+  const std::string lead = "case file '";
+  if (message.rfind(lead, 0) == 0)
+    if (const auto q = message.find('\'', lead.size()); q != std::string::npos && message.compare(q, 8, "', line ") == 0)
+      return message;
+  // The entries the message is about: "entry 'E'" anywhere, and the list of "entries 'A' and 'B'".
+  std::vector<std::string> named;
+  for (std::size_t at = message.find("entry '"); at != std::string::npos; at = message.find("entry '", at + 1))
+    {
+      const auto close = message.find('\'', at + 7);
+      if (close != std::string::npos) named.push_back(message.substr(at + 7, close - at - 7));
+    }
+  if (const auto at = message.find("entries '"); at != std::string::npos)
+    for (std::size_t open = at + 8; open < message.size() && message[open] == '\'';)
+      {
+        const auto close = message.find('\'', open + 1);
+        if (close == std::string::npos) break;
+        named.push_back(message.substr(open + 1, close - open - 1));
+        // the next name follows ", '" or " and '"
+        if (message.compare(close + 1, 3, ", '") == 0) open = close + 3;
+        else if (message.compare(close + 1, 6, " and '") == 0) open = close + 6;
+        else break;
+      }
+  if (named.empty()) return message;
+  auto is_named = [&](const std::string &entry) { return std::find(named.begin(), named.end(), entry) != named.end(); };
+  // A value from --set: that is where it came from.
+  for (const std::string &text : sets)
+    {
+      Override o;
+      try
+        {
+          o = parse_override(text);
+        }
+      catch (const InputError &)
+        {
+          continue;
+        }
+      if (is_named(o.path) && message.find("--set '" + o.path) == std::string::npos)
+        return message + " (the value comes from --set '" + text + "')";
+    }
+  // Else the line of the case file (or of a file it includes) that sets it.
+  std::map<std::string, std::pair<std::string, int>> set_where;
+  try
+    {
+      set_where = check_case_text(case_path);
+    }
+  catch (const std::exception &)
+    {
+      return message;
+    }
+  std::vector<std::pair<std::string, std::pair<std::string, int>>> lines; // entry, (file, line)
+  for (const std::string &entry : named)
+    if (const auto it = set_where.find(entry); it != set_where.end() && std::none_of(lines.begin(), lines.end(), [&](const auto &l) {
+          return l.first == entry;
+        }))
+      lines.emplace_back(entry, it->second);
+  if (lines.empty()) return message;
+  const std::string prefix = lead + case_path + "': ";
+  if (named.size() == 1 && message.rfind(prefix, 0) == 0)
+    return lead + lines[0].second.first + "', line " + std::to_string(lines[0].second.second) + ": " +
+           message.substr(prefix.size());
+  std::string where;
+  for (const auto &[entry, at] : lines)
+    where += (where.empty() ? "'" : ", '") + entry + "' " +
+             (at.first == case_path ? "on line " : "in '" + at.first + "', line ") + std::to_string(at.second);
+  return message + " (set in the case file: " + where + ")";
+}
 
 Override parse_override(const std::string &text)
 {
@@ -736,7 +818,7 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
     std::ifstream probe(path);
     if (!probe) throw InputError("case file '" + path + "' cannot be read");
   }
-  const auto set_where = check_case_text(path);
+  check_case_text(path);
   CaseFile cf;
   Impl &d = *cf.impl_;
   d.path = path;
@@ -827,54 +909,46 @@ CaseFile CaseFile::load(const std::string &path, const std::vector<Override> &ov
   }
 
   // The resolved values (the readers below only read them): checked here, recorded for run.json.
-  // A refusal names the line that sets the entry.
-  try
-    {
-      d.tree = parameter_tree(prm);
-      check_number_range(path, d.tree);
+  d.tree = parameter_tree(prm);
+  check_number_range(path, d.tree);
 
-      RunSettings &s = d.settings;
-      s.solver = solver;
-      prm.enter_subsection("Case");
-      s.name = prm.get("Name");
-      s.description = prm.get("Description");
-      s.source = prm.get("Source");
-      prm.leave_subsection();
-      prm.enter_subsection("Time");
-      s.end_time = prm.get_double("End time");
-      s.probe_interval = prm.get_double("Probe interval");
-      s.snapshot_interval = prm.get_double("Snapshot interval");
-      s.checkpoint_interval = prm.get_double("Checkpoint interval");
-      prm.leave_subsection();
-      prm.enter_subsection("Output");
-      s.output_directory = prm.get("Directory");
-      prm.leave_subsection();
+  RunSettings &s = d.settings;
+  s.solver = solver;
+  prm.enter_subsection("Case");
+  s.name = prm.get("Name");
+  s.description = prm.get("Description");
+  s.source = prm.get("Source");
+  prm.leave_subsection();
+  prm.enter_subsection("Time");
+  s.end_time = prm.get_double("End time");
+  s.probe_interval = prm.get_double("Probe interval");
+  s.snapshot_interval = prm.get_double("Snapshot interval");
+  s.checkpoint_interval = prm.get_double("Checkpoint interval");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  s.output_directory = prm.get("Directory");
+  prm.leave_subsection();
 
-      using internal::refuse;
-      using internal::str;
-      // The runs compare times to 1e-12 s, and step their output times by summing the intervals: a
-      // shorter run, or an interval too small to move the sum, would never end.
-      if (!(s.end_time >= 1e-9))
-        refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration of at least 1e-9 s");
-      if (!(s.probe_interval > 0))
-        refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
-      const std::pair<const char *, double> intervals[3] = {{"Time/Probe interval", s.probe_interval},
-                                                            {"Time/Snapshot interval", s.snapshot_interval},
-                                                            {"Time/Checkpoint interval", s.checkpoint_interval}};
-      for (const auto &[entry, interval] : intervals)
-        if (interval > 0 && interval < 1e-9 * s.end_time)
-          refuse(path, entry, "is " + str(interval) + " s, more than 1e9 outputs over the " + str(s.end_time) + " s run",
-                 "0 (none; not for the probes) or at least End time x 1e-9 = " + str(1e-9 * s.end_time) + " s");
-      if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
-        refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
+  using internal::refuse;
+  using internal::str;
+  // The runs compare times to 1e-12 s, and step their output times by summing the intervals: a
+  // shorter run, or an interval too small to move the sum, would never end.
+  if (!(s.end_time >= 1e-9))
+    refuse(path, "Time/End time", "is " + str(s.end_time) + " s", "a positive duration of at least 1e-9 s");
+  if (!(s.probe_interval > 0))
+    refuse(path, "Time/Probe interval", "is " + str(s.probe_interval) + " s", "a positive interval");
+  const std::pair<const char *, double> intervals[3] = {{"Time/Probe interval", s.probe_interval},
+                                                        {"Time/Snapshot interval", s.snapshot_interval},
+                                                        {"Time/Checkpoint interval", s.checkpoint_interval}};
+  for (const auto &[entry, interval] : intervals)
+    if (interval > 0 && interval < 1e-9 * s.end_time)
+      refuse(path, entry, "is " + str(interval) + " s, more than 1e9 outputs over the " + str(s.end_time) + " s run",
+             "0 (none; not for the probes) or at least End time x 1e-9 = " + str(1e-9 * s.end_time) + " s");
+  if (s.name.empty() || s.name.find_first_of("/\\ \t") != std::string::npos)
+    refuse(path, "Case/Name", "is '" + s.name + "'", "a non-empty name without spaces or slashes");
 
-      d.config = hooks->read(prm, path, s);
-      d.derived = hooks->derived(d.config);
-    }
-  catch (const InputError &e)
-    {
-      throw InputError(with_line_of_entry(e.what(), path, set_where, overrides));
-    }
+  d.config = hooks->read(prm, path, s);
+  d.derived = hooks->derived(d.config);
   return cf;
 }
 

@@ -34,6 +34,13 @@ struct Override
 };
 Override parse_override(const std::string &text);
 
+/// Where the value a refusal is about came from, for the message: for an entry that a `--set`
+/// gave, "(the value comes from --set '...')"; else the file and line that set it in the case file
+/// or the files it includes ("case file 'F', line N: ..."). Messages that give a line already, or
+/// name no entry, are returned as they are. `sets`: the --set texts.
+std::string locate_refusal(const std::string &message, const std::string &case_path,
+                           const std::vector<std::string> &sets);
+
 /// "; did you mean 'X'?" for the name in `declared` nearest to `name` (ignoring case), or empty
 /// if none is near: for messages about a misspelt entry, section or case name.
 std::string did_you_mean(const std::string &name, const std::vector<std::string> &declared);

@@ -45,8 +45,8 @@ void write_doubles(hid_t group, const std::string &name, const std::vector<doubl
   if (!ok) throw std::runtime_error("HDF5: cannot write the dataset " + name + " of " + file);
 }
 
-/// Whether a dataset was written with the Fletcher-32 checksum (checkpoints of hyflume before
-/// stop 29 were not).
+/// Whether a dataset was written with the Fletcher-32 checksum (checkpoints of versions before
+/// 2026-12-22 were not).
 bool has_checksum(hid_t set)
 {
   const hid_t properties = H5Dget_create_plist(set);

@@ -395,6 +395,7 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   // --- wavemaker ------------------------------------------------------------------------------
   const double d0 = c.depth_at(0.0);
   double omega_ref = 0, k_ref = 0;
+  std::shared_ptr<const waves::PaddleMotion> paddle; // of a paddle wavemaker
   if (wm.type != WavemakerType::none)
     {
       if (tm.enabled)
@@ -408,9 +409,8 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
       if (wm.geometry == PaddleGeometry::moving)
         {
           const bool given = wm.mapping_length > 0;
-          if (!given) wm.mapping_length = 4 * d0;
-          if (wm.mapping_length > L)
-            refuse(file, "Wavemaker/Mapping length", "is " + str(wm.mapping_length) + " m" +
+          if (wm.effective_mapping_length(d0) > L)
+            refuse(file, "Wavemaker/Mapping length", "is " + str(wm.effective_mapping_length(d0)) + " m" +
                                                        (given ? "" : " (0: 4 x the depth at the paddle)") + ", longer than the flume",
                    "0 < L_m <= Length");
         }
@@ -469,41 +469,38 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
         case PaddleSignal::time_series:
           {
             const CsvTable t = time_series_table(file, "Wavemaker/Time series file", wm_series_file, settings);
-            if (t.columns.size() < 2) refuse(file, "Wavemaker/Time series file", "has fewer than two columns", "t, X");
-            try
-              {
-                const waves::TabulatedSignal x(t.columns[0], t.columns[1]);
-                double stroke = 0;
-                for (const double v : t.columns[1]) stroke = std::max(stroke, std::abs(v));
-                if (std::abs(x.value(0.0)) > 1e-9 * stroke)
-                  refuse(file, "Wavemaker/Time series file", "gives X(0) = " + str(x.value(0.0)) + " m",
-                         "a motion that starts at the rest position, X(0) = 0");
-              }
-            catch (const std::invalid_argument &e)
-              {
-                refuse(file, "Wavemaker/Time series file", e.what(), "increasing times");
-              }
             wm.series_t = t.columns[0];
             wm.series_x = t.columns[1];
             break;
           }
         }
-      // A user signal has no period of its own: its time scale is max|X''| / max|X'| over the
-      // run (omega for a sinusoid), which sets the time step as Steps per period does for the
-      // generated signals.
+      // The paddle's motion, built once for the checks below.
+      paddle = make_paddle_motion(wm, d0, c.gravity);
+      if (wm.signal == PaddleSignal::time_series && std::abs(paddle->position(0.0)) > 0)
+        {
+          double stroke = 0;
+          for (const double v : wm.series_x) stroke = std::max(stroke, std::abs(v));
+          if (std::abs(paddle->position(0.0)) > 1e-9 * stroke)
+            refuse(file, "Wavemaker/Time series file", "gives X(0) = " + str(paddle->position(0.0)) + " m",
+                   "a motion that starts at the rest position, X(0) = 0");
+        }
+      // A user signal has no period of its own: its time scale is max|X'| / max|X| over the run
+      // (omega for a sinusoid; the velocity, not the acceleration, so that the noise of a measured
+      // record, which its second differences amplify as 1/h^2, does not shrink it). It sets the
+      // reference period, and through it the time step (Steps per period), the damping zone's
+      // default omega and the breaking monitor's window, as a generated signal's period does.
       if (wm.signal == PaddleSignal::formula || wm.signal == PaddleSignal::time_series)
         {
-          const auto paddle = make_paddle_motion(wm, d0, c.gravity);
-          double v_max = 0, a_max = 0;
+          double x_max = 0, v_max = 0;
           for (int k = 0; k <= 4000; ++k)
             {
               const double t = settings.end_time * k / 4000;
+              x_max = std::max(x_max, std::abs(paddle->position(t)));
               v_max = std::max(v_max, std::abs(paddle->velocity(t)));
-              a_max = std::max(a_max, std::abs(paddle->acceleration(t)));
             }
-          if (v_max > 0 && a_max > 0 && std::isfinite(a_max / v_max))
+          if (x_max > 0 && v_max > 0 && std::isfinite(v_max / x_max))
             {
-              omega_ref = a_max / v_max;
+              omega_ref = v_max / x_max;
               k_ref = waves::wavenumber(omega_ref, d0, c.gravity);
             }
         }
@@ -607,9 +604,8 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
   // on the moving geometry below 0.8 L_m, where the columns x' = x + X (1 - x/L_m) would fold
   // against the ones behind (FlumeMesh::set_paddle). Found here, it names the entry; found by the
   // run, it would stop it mid-way.
-  if (wm.type != WavemakerType::none)
+  if (paddle)
     {
-      const auto paddle = make_paddle_motion(wm, d0, c.gravity);
       const std::size_t n = static_cast<std::size_t>(std::min(2e5, std::ceil(c.end_time / c.time_step)));
       double x_max = 0, t_max = 0;
       for (std::size_t k = 0; k <= n; ++k)
@@ -620,9 +616,9 @@ fnpt::FnptConfig read_fnpt_config(ParameterHandler &prm, const std::string &file
                    "a motion that is finite from 0 to Time/End time");
           if (x > x_max) x_max = x, t_max = t;
         }
-      if (wm.geometry == PaddleGeometry::moving && x_max >= 0.8 * wm.mapping_length)
+      if (wm.geometry == PaddleGeometry::moving && x_max >= 0.8 * wm.effective_mapping_length(d0))
         refuse(file, "Wavemaker/Mapping length",
-               "is " + str(wm.mapping_length) + " m, but the paddle reaches X = " + str(x_max) + " m at t = " + str(t_max) +
+               "is " + str(wm.effective_mapping_length(d0)) + " m, but the paddle reaches X = " + str(x_max) + " m at t = " + str(t_max) +
                  " s, beyond 0.8 L_m (the mesh columns would fold)",
                "L_m > X_max / 0.8 = " + str(x_max / 0.8) + " m, up to Geometry/Length (0: 4 x the depth at the paddle)");
     }

@@ -120,6 +120,11 @@ fnpt::MonitorReport monitor_step(fnpt::BreakingMonitor &mon, const fnpt::Numeric
 std::unique_ptr<fnpt::NumericalWaveTank> build_tank(const CaseFile &cf, double &lambda_max, double &omega_max_dt)
 {
   const auto &cfg = std::any_cast<const fnpt::FnptConfig &>(cf.solver_config());
+  // What the state and its rates at t = 0 are made of, for a failure the case-file reader could
+  // not foresee (a tank motion of 1e300 m is finite, its rates are not).
+  const std::string initial_state_hint =
+    " (the state at t = 0 comes from FNPT/Initial condition, the rates from the Wavemaker and Geometry/Tank motion "
+    "entries: check their sizes)";
   std::unique_ptr<fnpt::NumericalWaveTank> tank;
   try
     {
@@ -132,7 +137,7 @@ std::unique_ptr<fnpt::NumericalWaveTank> build_tank(const CaseFile &cf, double &
     }
   catch (const fnpt::NumericalFailure &e)
     {
-      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
+      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what() + initial_state_hint);
     }
   // The stability bound of this very mesh: the largest eigenvalue of the discrete DtN operator.
   // Its power iteration evaluates the rates, which fail on a set-up that cannot run (a motion of
@@ -143,7 +148,7 @@ std::unique_ptr<fnpt::NumericalWaveTank> build_tank(const CaseFile &cf, double &
     }
   catch (const fnpt::NumericalFailure &e)
     {
-      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
+      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what() + initial_state_hint);
     }
   omega_max_dt = std::sqrt(cfg.gravity * lambda_max) * tank->time_step();
   const bool abm4 = cfg.integrator == fnpt::TimeIntegrator::abm4;

@@ -10,6 +10,7 @@
 #include "app/run_output.h"
 #include "app/sph_runner.h"
 #include "waves/analytic_waves.h"
+#include "waves/wavemaker.h"
 
 #include <CLI/CLI.hpp>
 
@@ -144,6 +145,7 @@ int main(int argc, char **argv)
       return code == 0 ? 0 : 2;
     }
 
+  std::string path; // the case file, once resolved (for the messages of its refusal)
   try
     {
       if (*list)
@@ -184,7 +186,13 @@ int main(int argc, char **argv)
               else if (ref_field == "stokes2")
                 f = std::make_unique<hyflume::waves::StokesSecondOrderWave>(ref_H, ref_T, ref_d);
               else
-                f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
+                {
+                  if (ref_H > hyflume::waves::max_solitary_height_over_depth * ref_d)
+                    throw InputError("hyflume reference solitary: --height " + std::to_string(ref_H) + " m over --depth " +
+                                     std::to_string(ref_d) + " m; allowed: 0 < height <= 0.6 x depth (the range of "
+                                     "the weakly nonlinear solitary-wave theory)");
+                  f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
+                }
             }
           catch (const std::invalid_argument &e)
             {
@@ -209,7 +217,7 @@ int main(int argc, char **argv)
           std::cout << CaseFile::reference_markdown(doc_solver);
           return 0;
         }
-      const std::string path = resolve_case(case_path);
+      path = resolve_case(case_path);
       const CaseFile cf = CaseFile::load(path, parse_overrides(sets));
       if (*check)
         {
@@ -236,24 +244,9 @@ int main(int argc, char **argv)
     }
   catch (const InputError &e)
     {
-      // A refused value that a --set gave (in the case file's checks or the runner's): say so.
-      // Not for a message about a line of the file (read before the --set entries are applied).
-      std::string msg = e.what();
-      // "case file 'F', line N: ..." (not a line of a CSV file the message quotes).
-      const bool about_a_line = msg.rfind("case file '", 0) == 0 && msg.find('\'', 11) != std::string::npos &&
-                                msg.compare(msg.find('\'', 11), 8, "', line ") == 0;
-      for (const auto &text : sets)
-        {
-          const auto eq = text.find('=');
-          if (about_a_line || eq == std::string::npos || eq == 0) break;
-          std::string path = text.substr(0, eq);
-          while (!path.empty() && path.back() == ' ') path.pop_back();
-          if (msg.find("entry '" + path + "'") != std::string::npos && msg.find("--set '" + path) == std::string::npos)
-            {
-              msg += " (the value comes from --set '" + text + "')";
-              break;
-            }
-        }
+      // Where the refused value came from: a --set, or the line of the case file that set it (in
+      // the case file's checks and the runners' alike).
+      const std::string msg = path.empty() ? std::string(e.what()) : locate_refusal(e.what(), path, sets);
       std::cerr << "hyflume: error: " << msg << std::endl;
       if (hyflume::app::hdf5_left_unclean) exit_without_handlers(2); // a damaged checkpoint
       return 2;

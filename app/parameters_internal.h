@@ -32,6 +32,11 @@ void declare(dealii::ParameterHandler &prm, const std::string &name, const std::
 [[noreturn]] void refuse(const std::string &file, const std::string &entry, const std::string &what,
                          const std::string &allowed);
 
+/// The same for a value that several entries set together (a tank motion's amplitude and
+/// frequency): "case file 'F': entries 'A' and 'B' <what>; allowed: <allowed>".
+[[noreturn]] void refuse(const std::string &file, const std::vector<std::string> &entries, const std::string &what,
+                         const std::string &allowed);
+
 /// The string with leading and trailing blanks removed.
 std::string trim(const std::string &s);
 /// The non-blank items of a `sep`-separated list, each trimmed.

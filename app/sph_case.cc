@@ -494,17 +494,8 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
           else
             {
               const CsvTable t = table("Wavemaker/Time series file", prm.get("Time series file"));
-              if (t.columns.size() < 2)
-                refuse(file, "Wavemaker/Time series file", "has fewer than two columns", "t, X");
-              std::vector<double> zero(t.columns[0].size(), 0.0);
-              try
-                {
-                  u->m = std::make_shared<sph::TimeSeriesMotion>(t.columns[0], t.columns[1], zero, zero);
-                }
-              catch (const std::exception &e)
-                {
-                  refuse(file, "Wavemaker/Time series file", e.what(), "increasing times");
-                }
+              const std::vector<double> zero(t.columns[0].size(), 0.0);
+              u->m = std::make_shared<sph::TimeSeriesMotion>(t.columns[0], t.columns[1], zero, zero);
             }
           motion = u;
         }
@@ -564,20 +555,12 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
   else if (tm_type == "time_series")
     {
       const CsvTable t = table("Tank motion/Time series file", prm.get("Time series file"));
-      if (t.columns.size() < 2) refuse(file, "Tank motion/Time series file", "has fewer than two columns", "t, value");
       const std::string q = prm.get("Time series quantity");
       const double sign = prm.get_double("Time series sign");
       std::vector<double> value = t.columns[1], zero(value.size(), 0.0);
       for (double &v : value) v *= sign * (q == "roll_degrees" ? M_PI / 180.0 : 1.0);
-      try
-        {
-          c.tank_motion = q == "horizontal" ? std::make_shared<sph::TimeSeriesMotion>(t.columns[0], value, zero, zero)
-                                            : std::make_shared<sph::TimeSeriesMotion>(t.columns[0], zero, zero, value);
-        }
-      catch (const std::exception &e)
-        {
-          refuse(file, "Tank motion/Time series file", e.what(), "increasing times");
-        }
+      c.tank_motion = q == "horizontal" ? std::make_shared<sph::TimeSeriesMotion>(t.columns[0], value, zero, zero)
+                                        : std::make_shared<sph::TimeSeriesMotion>(t.columns[0], zero, zero, value);
     }
   prm.leave_subsection();
   c.motion_horizon = settings.end_time;
@@ -720,11 +703,11 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
   // naming the entry that sets the size of the motion.
   {
     const double a_limit = c.smoothing_length() * std::pow(1e9 * c.cfl_force / settings.end_time, 2);
-    const double reach = std::hypot(c.tank_length, c.tank_height); // lever arm of a rotation
-    // `entry`: the entry that sets the motion's size; for a formula motion (`formulas`: the
-    // section), the formula of the component that fails.
+    // `entries`: those that set the motion's size; for a formula motion (`formulas`: the section)
+    // the formula of the component that fails. `reach`: the farthest point of the moving body from
+    // its pivot, the lever arm of its rotation.
     auto check_motion = [&](const std::string &what, const std::shared_ptr<const sph::RigidMotion> &m,
-                            const std::string &entry_of_size, const std::string &formulas) {
+                            const std::vector<std::string> &entries, const std::string &formulas, double reach) {
       if (!m) return;
       for (int k = 0; k <= 1000; ++k)
         {
@@ -732,42 +715,73 @@ sph::SphConfig read_sph_config(ParameterHandler &prm, const std::string &file, R
           const sph::RigidState st = m->at(t);
           const double speed = std::hypot(st.u, st.w) + std::abs(st.omega) * reach;
           const double acceleration = std::hypot(st.ax, st.az) + (std::abs(st.alpha) + st.omega * st.omega) * reach;
-          auto entry = [&](double horizontal, double vertical, double rotation) {
-            if (formulas.empty()) return entry_of_size;
+          auto named = [&](double horizontal, double vertical, double rotation) {
+            if (formulas.empty()) return entries;
             auto big = [](double v) { return !std::isfinite(v) ? HUGE_VAL : std::abs(v); };
             const double h = big(horizontal), v = big(vertical), r = big(rotation) * reach;
-            return formulas + (h >= v && h >= r ? "Horizontal" : v >= r ? "Vertical" : "Rotation");
+            return std::vector<std::string>{formulas + (h >= v && h >= r ? "Horizontal" : v >= r ? "Vertical" : "Rotation")};
+          };
+          // "entry 'A' gives", "entries 'A' and 'B' give"
+          auto verb = [](const std::vector<std::string> &entries, const char *stem) {
+            return std::string(stem) + (entries.size() == 1 ? "s" : "");
           };
           const std::pair<const char *, double> parts[] = {
             {"displacement", std::hypot(st.dx, st.dz) + std::abs(st.theta)}, {"velocity", speed}, {"acceleration", acceleration}};
           for (const auto &[name, v] : parts)
             if (!std::isfinite(v))
-              refuse(file, entry(st.ax, st.az, st.alpha), "makes the " + what + "'s " + name + " not finite at t = " + str(t) + " s",
-                     "a motion whose displacement, velocity and acceleration stay finite from 0 to Time/End time");
+              {
+                const auto entries_named = named(st.ax, st.az, st.alpha);
+                refuse(file, entries_named,
+                       verb(entries_named, "give") + " the " + what + " a " + name + " that is not finite at t = " + str(t) + " s",
+                       "a motion whose displacement, velocity and acceleration stay finite from 0 to Time/End time");
+              }
           if (speed > c.sound_speed)
-            refuse(file, entry(st.u, st.w, st.omega),
-                   "makes the " + what + " move at " + str(speed) + " m/s at t = " + str(t) +
-                     " s, faster than the sound speed c0 = " + str(c.sound_speed) + " m/s",
-                   "a motion slower than the sound speed (weak compressibility wants speeds below c0 / 10; raise "
-                   "SPH/Sound speed for a fast motion)");
+            {
+              const auto entries_named = named(st.u, st.w, st.omega);
+              refuse(file, entries_named,
+                     verb(entries_named, "move") + " the " + what + " at " + str(speed) + " m/s at t = " + str(t) +
+                       " s, faster than the sound speed c0 = " + str(c.sound_speed) + " m/s",
+                     "a motion slower than the sound speed (weak compressibility wants speeds below c0 / 10; raise "
+                     "SPH/Sound speed for a fast motion)");
+            }
           if (acceleration > a_limit)
-            refuse(file, entry(st.ax, st.az, st.alpha),
-                   "makes the " + what + "'s acceleration reach " + str(acceleration) + " m/s^2 at t = " + str(t) +
-                     " s: the time step Force CFL sqrt(h/|a|) would need more than 1e9 steps",
-                   "accelerations below h (1e9 Force CFL / End time)^2 = " + str(a_limit) + " m/s^2");
+            {
+              const auto entries_named = named(st.ax, st.az, st.alpha);
+              refuse(file, entries_named,
+                     verb(entries_named, "give") + " the " + what + " an acceleration of " + str(acceleration) +
+                       " m/s^2 at t = " + str(t) + " s: the time step Force CFL sqrt(h/|a|) would need more than 1e9 steps",
+                     "accelerations below h (1e9 Force CFL / End time)^2 = " + str(a_limit) + " m/s^2");
+            }
         }
     };
-    const std::map<std::string, std::string> tank_entry = {{"sinusoid", "Tank motion/Amplitude"},
-                                                           {"random", "Tank motion/Significant height"},
-                                                           {"time_series", "Tank motion/Time series file"}};
     if (c.tank_motion)
-      check_motion(tm_type + " tank motion", c.tank_motion, tm_type == "formula" ? "" : tank_entry.at(tm_type),
-                   tm_type == "formula" ? "Tank motion/" : "");
-    const std::map<std::string, std::string> paddle_entry = {
-      {"regular", "Wavemaker/Wave height"}, {"sinusoidal", "Wavemaker/Stroke"}, {"irregular", "Wavemaker/Wave height"},
-      {"solitary", "Wavemaker/Wave height"}, {"formula", "Wavemaker/Formula"}, {"time_series", "Wavemaker/Time series file"}};
+      {
+        // The tank rotates about the pivot: its farthest corner (of the outer faces of the walls).
+        const double w = c.layers() * c.dp, x0 = -w, x1 = c.tank_length + w, z0 = -w, z1 = c.tank_height + w;
+        double reach = 0;
+        for (const double x : {x0, x1})
+          for (const double z : {z0, z1}) reach = std::max(reach, std::hypot(x - c.tank_pivot_x, z - c.tank_pivot_z));
+        const std::map<std::string, std::vector<std::string>> size_entries = {
+          {"sinusoid", {"Tank motion/Amplitude", "Tank motion/Angular frequency"}},
+          {"random", {"Tank motion/Significant height", "Tank motion/Peak angular frequency"}},
+          {"time_series", {"Tank motion/Time series file"}},
+          {"formula", {}}};
+        check_motion(tm_type + " tank motion", c.tank_motion, size_entries.at(tm_type), tm_type == "formula" ? "Tank motion/" : "",
+                     reach);
+      }
     if (c.wavemaker.type != sph::WavemakerType::none)
-      check_motion(wavemaker_signal + " paddle", c.wavemaker.motion, paddle_entry.at(wavemaker_signal), "");
+      {
+        // A piston translates; a flap turns about its hinge, its top at most the tank's height above it.
+        const double reach = c.wavemaker.type == sph::WavemakerType::flap ? c.tank_height - c.wavemaker.hinge_z : 0.0;
+        const std::map<std::string, std::vector<std::string>> size_entries = {
+          {"regular", {"Wavemaker/Wave height", "Wavemaker/Wave period"}},
+          {"sinusoidal", {"Wavemaker/Stroke", "Wavemaker/Angular frequency"}},
+          {"irregular", {"Wavemaker/Wave height", "Wavemaker/Wave period"}},
+          {"solitary", {"Wavemaker/Wave height"}},
+          {"formula", {"Wavemaker/Formula"}},
+          {"time_series", {"Wavemaker/Time series file"}}};
+        check_motion(wavemaker_signal + " paddle", c.wavemaker.motion, size_entries.at(wavemaker_signal), "", reach);
+      }
   }
   for (const auto &p : c.probes)
     {

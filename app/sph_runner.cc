@@ -115,7 +115,10 @@ std::unique_ptr<sph::Simulation> build_simulation(const CaseFile &cf)
     }
   catch (const sph::NumericalFailure &e)
     {
-      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what());
+      // The reader refuses what it can foresee; this names what the first state is made of.
+      throw InputError("case file '" + cf.path() + "': the initial state is not valid: " + e.what() +
+                       " (it comes from Geometry/Fluid, SPH/Sound speed and the Tank motion and Wavemaker at t = 0: "
+                       "check their sizes)");
     }
 }
 

@@ -52,7 +52,7 @@ struct WavemakerConfig
 {
   WavemakerType type = WavemakerType::none;
   PaddleGeometry geometry = PaddleGeometry::mean_position;
-  double mapping_length = 0; // moving: L_m [m]; 0: 4 x the depth at the paddle
+  double mapping_length = 0; // moving: L_m [m]; 0: 4 x the depth at the paddle (effective_mapping_length)
   PaddleSignal signal = PaddleSignal::regular;
   double hinge_above_bed = 0; // flap hinge height above the bed [m]
   // regular / solitary
@@ -78,6 +78,9 @@ struct WavemakerConfig
   std::string formula_text;
   // time_series: the samples of X(t) (waves::TabulatedSignal)
   std::vector<double> series_t, series_x;
+
+  /// L_m: mapping_length, or 4 x `depth` (the depth at the paddle) where it is 0.
+  double effective_mapping_length(double depth) const { return mapping_length > 0 ? mapping_length : 4.0 * depth; }
 };
 
 /// Horizontal motion of the whole tank (sloshing), x_T(t). The solver works in the tank frame,

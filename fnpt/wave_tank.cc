@@ -37,7 +37,7 @@ NumericalWaveTank::Impl::Impl(const FnptConfig &c, std::shared_ptr<const waves::
     {
       if (cfg.wavemaker.type != WavemakerType::piston)
         throw std::invalid_argument("the moving-paddle geometry is implemented for a piston only");
-      if (!(cfg.wavemaker.mapping_length > 0)) cfg.wavemaker.mapping_length = 4.0 * cfg.depth_at(0.0);
+      cfg.wavemaker.mapping_length = cfg.wavemaker.effective_mapping_length(cfg.depth_at(0.0));
       moving_paddle = true;
     }
   const auto &x = mesh.surface().x();

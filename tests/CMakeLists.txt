@@ -102,6 +102,9 @@ hyflume_refuses(subnormal_number "1e-320 is beyond the range of a double" check 
 hyflume_refuses(time_series_nan "line 3: 'nan' is not a finite number" check ${GOOD_CASE} --set "Tank motion/Type=time_series"
                 --set "Tank motion/Time series quantity=horizontal"
                 --set "Tank motion/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/nan_motion.csv")
+hyflume_refuses(time_series_times_not_increasing "whose row 3 of numbers (t = 0.5 s) does not come after the one before it"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/fnpt_flume_regular.prm --set "Wavemaker/Signal=time_series"
+                --set "Wavemaker/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/repeated_time.csv")
 hyflume_refuses(motion_formula_not_finite_in_the_run "'sqrt(0.005-t)' is not finite at t = 0.01 s" check ${GOOD_CASE}
                 --set "Tank motion/Type=formula" --set "Tank motion/Horizontal=sqrt(0.005-t)")
 hyflume_refuses(sinusoidal_paddle_zero_frequency "entry 'Wavemaker/Angular frequency' is 0 rad/s" check ${FLUME_CASE}
@@ -110,8 +113,24 @@ hyflume_refuses(fnpt_zero_gravity "entry 'Physics/Gravity' is 0" check ${CMAKE_C
                 --set "Physics/Gravity=0")
 hyflume_refuses(reference_zero_length "LinearSloshingTank" reference sloshing --length 0)
 hyflume_refuses(tank_motion_faster_than_sound
-                "entry 'Tank motion/Amplitude' makes the sinusoid tank motion move at 2629205 m/s at t = 0 s, faster than the sound speed"
+                "entries 'Tank motion/Amplitude' and 'Tank motion/Angular frequency' move the sinusoid tank motion at 2629205 m/s at t = 0 s, faster than the sound speed"
                 check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Amplitude=1e6")
+hyflume_refuses(tank_motion_not_finite "entry 'Tank motion/Horizontal' gives the formula tank motion a velocity that is not finite at t = 0.5 s"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Type=formula"
+                --set "Tank motion/Horizontal=t < 0.5 ? 0 : 1.7e308")
+hyflume_refuses(tank_motion_beyond_any_time_step
+                "entry 'Tank motion/Time series file' gives the time_series tank motion an acceleration of 6.000001089e+13 m/s^2 at t = 0.01 s"
+                check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/sloshing_linear.prm --set "Tank motion/Type=time_series"
+                --set "Tank motion/Time series quantity=horizontal"
+                --set "Tank motion/Time series file=${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input/spiked_motion.csv")
+# A flap turns about its hinge: its lever arm is the paddle's height, not the tank's size (a
+# 121 m flume with a 0.5 m stroke is valid).
+add_test(NAME cli.check_accepts_a_long_flap_flume
+         COMMAND $<TARGET_FILE:hyflume> check ${FLUME_CASE} --set Geometry/Tank/Length=121 --set "Geometry/Fluid/Blocks=1, 0, 121, 1"
+                 --set Wavemaker/Position=1 --set "Damping zone/Start=100" --set "Damping zone/Length=19"
+                 --set "SPH/Particle spacing=0.1" --set Wavemaker/Type=flap --set "Wavemaker/Hinge height=0.5"
+                 --set Wavemaker/Stroke=0.5)
+set_tests_properties(cli.check_accepts_a_long_flap_flume PROPERTIES PASS_REGULAR_EXPRESSION "ok: .* is a valid case" LABELS "cli")
 hyflume_refuses(solitary_wave_too_high "entry 'Wavemaker/Wave height' is 1 m for a solitary wave in 0.5 m"
                 check ${CMAKE_CURRENT_SOURCE_DIR}/../cases/solitary_wall.prm --set "Wavemaker/Wave height=1")
 hyflume_refuses(sound_speed_below_long_wave_speed "entry 'SPH/Sound speed' is 1e-10 m/s, below sqrt(g H_fluid)" check ${GOOD_CASE}
@@ -202,6 +221,11 @@ add_test(NAME cli.fnpt_checkpoint_resume
                  ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
 set_tests_properties(cli.fnpt_checkpoint_resume PROPERTIES LABELS "cli;fnpt" TIMEOUT 180 PROCESSORS 2
                      ENVIRONMENT "DEAL_II_NUM_THREADS=2")
+# A refusal gives the line that set its entry (in an included file too, and for the runners'
+# set-up refusals), or the --set that gave it.
+add_test(NAME cli.refusals_say_where_the_value_came_from
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/refusal_lines.sh $<TARGET_FILE:hyflume> ${CMAKE_CURRENT_SOURCE_DIR}/../cases)
+set_tests_properties(cli.refusals_say_where_the_value_came_from PROPERTIES LABELS "cli")
 # A stroke record (Signal = time_series) drives the FNPT paddle as the analytic signal it samples.
 add_test(NAME cli.fnpt_time_series_paddle
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/fnpt_time_series_paddle.sh $<TARGET_FILE:hyflume>

@@ -2,9 +2,10 @@
 # usage: fnpt_time_series_paddle.sh HYFLUME CASE
 # The FNPT paddle driven by a stroke record (Wavemaker/Signal = time_series, a CSV of t, X)
 # generates the waves of the same motion given analytically (Signal = sinusoidal with its ramp):
-# the elevations at three gauges agree to 1e-3 of the wave height (the record samples the motion
-# every 0.01 s, 300 times a period), and the time step derived from the record's own time scale
-# max|X''| / max|X'| is the one Steps per period gives the sinusoid (omega).
+# the elevations at three gauges agree to 1e-3 of the wave height (measured: 2e-4; the record
+# samples the motion every 0.01 s, 200 times a period), and the time step derived from the
+# record's own time scale max|X'| / max|X| is within 1 % of the one Steps per period gives the
+# sinusoid (omega).
 set -u
 hyflume="$1"; flume="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -15,10 +16,13 @@ t = np.arange(0, 8.0001, 0.01)
 ramp = np.where(t < 4, 0.5 * (1 - np.cos(np.pi * t / 4)), 1.0)
 np.savetxt('$work/stroke.csv', np.c_[t, 0.1 * ramp * np.sin(3.13 * t)], delimiter=',', header='t,X', comments='', fmt='%.12g')
 " || fail "cannot write the stroke record"
-common=(--threads 1 --set "Time/End time=8" --set "FNPT/Mesh/Cells along x=60" --set "Time/Snapshot interval=0"
-        --set "Wavemaker/Stroke=0.2" --set "Wavemaker/Angular frequency=3.13" --set "Wavemaker/Ramp time=4")
-sinusoid=(--set "Wavemaker/Signal=sinusoidal")
-record=(--set "Wavemaker/Signal=time_series" --set "Wavemaker/Time series file=$work/stroke.csv")
+common=(--threads 1 --set "Time/End time=8" --set "FNPT/Mesh/Cells along x=60" --set "Time/Snapshot interval=0")
+sinusoid=(--set "Wavemaker/Signal=sinusoidal" --set "Wavemaker/Stroke=0.2" --set "Wavemaker/Angular frequency=3.13"
+          --set "Wavemaker/Ramp time=4")
+# The record run is told another stroke, frequency and ramp: were it to fall back to them, its
+# waves and its time step would be another paddle's.
+record=(--set "Wavemaker/Signal=time_series" --set "Wavemaker/Time series file=$work/stroke.csv"
+        --set "Wavemaker/Stroke=0.05" --set "Wavemaker/Angular frequency=2" --set "Wavemaker/Ramp time=1")
 # With the derived time steps (check), then with one step for both (the runs).
 for k in sin ts; do
   if [ $k = sin ]; then signal=("${sinusoid[@]}"); else signal=("${record[@]}"); fi

@@ -529,7 +529,7 @@ TEST(TabulatedSignal, ConvergesOnASinusoidAtTheOrdersOfItsTangents)
   EXPECT_NEAR(std::log2(coarse[0] / fine[0]), 3, 0.3);
   EXPECT_NEAR(std::log2(coarse[1] / fine[1]), 2, 0.3);
   EXPECT_NEAR(std::log2(coarse[2] / fine[2]), 1, 0.3);
-  // At 300 samples per period the stroke record is good to 1e-5 of its amplitude.
+  // At 200 samples per period the stroke record is good to 1e-5 of its amplitude.
   EXPECT_LT(fine[0], 1e-5 * a);
 
   const hyflume::waves::TabulatedSignal s({1, 2, 3}, {0.5, 0.7, 0.2});
