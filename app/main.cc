@@ -188,9 +188,13 @@ int main(int argc, char **argv)
               else
                 {
                   if (ref_H > hyflume::waves::max_solitary_height_over_depth * ref_d)
-                    throw InputError("hyflume reference solitary: --height " + std::to_string(ref_H) + " m over --depth " +
-                                     std::to_string(ref_d) + " m; allowed: 0 < height <= 0.6 x depth (the range of "
-                                     "the weakly nonlinear solitary-wave theory)");
+                    {
+                      std::ostringstream msg;
+                      msg << "hyflume reference solitary: --height " << ref_H << " m over --depth " << ref_d
+                          << " m; allowed: 0 < height <= 0.6 x depth (the range of the weakly nonlinear "
+                             "solitary-wave theory)";
+                      throw InputError(msg.str());
+                    }
                   f = std::make_unique<hyflume::waves::SolitaryWave>(ref_H, ref_d, ref_x0);
                 }
             }
