@@ -39,18 +39,21 @@ std::string cases_directory()
   return HYFLUME_CASES_DIR;
 }
 
-/// A case given by name ("dambreak_zhou") resolves to the bundled case file. Neither a file nor
-/// a bundled case: refused, with the nearest bundled name.
+/// A case given by name ("dambreak_zhou") resolves to the bundled case file (also where a folder
+/// of that name, a run's output for example, is in the working directory). Neither a file nor a
+/// bundled case: refused, with the nearest bundled name.
 std::string resolve_case(const std::string &arg)
 {
-  if (fs::exists(arg)) return arg;
+  std::error_code ec;
+  if (fs::exists(arg, ec) && !(fs::is_directory(arg, ec) && fs::path(arg).parent_path().empty() &&
+                               fs::exists(fs::path(cases_directory()) / (arg + ".prm"), ec)))
+    return arg;
   if (!fs::path(arg).parent_path().empty()) // a path, not a name: no bundled case stands in for it
     throw InputError("case file '" + arg + "' does not exist or is not a file");
   const std::string name = fs::path(arg).extension() == ".prm" ? fs::path(arg).stem().string() : arg;
   const fs::path bundled = fs::path(cases_directory()) / (name + ".prm");
   if (fs::exists(bundled)) return bundled.string();
   std::vector<std::string> names;
-  std::error_code ec;
   for (const auto &e : fs::directory_iterator(cases_directory(), ec))
     if (e.path().extension() == ".prm") names.push_back(e.path().stem().string());
   throw InputError("case file '" + arg + "' does not exist, and no bundled case is named '" + name + "'" +

@@ -21,7 +21,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import probes, run_info  # noqa: E402
+from refdata import build_folder, positive_int_list, probes, run_info  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -48,8 +48,8 @@ def p1_accuracy(out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
-    ap.add_argument("--resolutions", default="60,120,240")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
+    ap.add_argument("--resolutions", default="60,120,240", type=positive_int_list)
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")
     ap.add_argument("--force", action="store_true")
@@ -66,7 +66,7 @@ def main():
         motion_overhead(a, threads)
         return
     with tempfile.TemporaryDirectory() as tmp:
-        for n in [int(v) for v in a.resolutions.split(",")]:
+        for n in a.resolutions:
             out = os.path.join(tmp, f"full_{n}")
             info = run(a.build, out, n, 1.0, threads)
             r = {k: info.get(k) for k in ("status", "steps", "force_evaluations", "wall_seconds",

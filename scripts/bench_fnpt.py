@@ -35,6 +35,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from refdata import hyflume_program, positive_int_list  # noqa: E402
 CASE = os.path.join(ROOT, "cases", "fnpt_flume_regular.prm")
 G, D, OMEGA = 9.81, 1.0, 3.13
 T = 2 * math.pi / OMEGA
@@ -88,14 +90,14 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
-    ap.add_argument("--lengths", default="10,20,50,100")
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--lengths", default="10,20,50,100", type=positive_int_list)
     ap.add_argument("--periods", type=float, default=5)
     ap.add_argument("--ppw", type=float, default=16)
     ap.add_argument("--nz", type=int, default=4)
     ap.add_argument("--steps-per-period", type=float, default=50,
                     help="RK4 steps per period (relative phase error (omega dt)^4/120, amplitude loss (omega dt)^6/144 per step)")
-    ap.add_argument("--intervals", default="1,8",
+    ap.add_argument("--intervals", default="1,8", type=positive_int_list,
                     help="FNPT/Mesh/Refactorisation interval values: 1 factorises every RK stage; N > 1 uses CG "
                          "preconditioned by the last factorisation in between")
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "bench_fnpt", "bench.json"))
@@ -117,8 +119,8 @@ def main():
            "surface_nodes_per_wavelength": a.ppw, "cells_z": a.nz, "steps_per_period": a.steps_per_period, "threads": a.threads, "solver": a.solver, "mpi_ranks": a.ranks, "integrator": a.integrator,
            "triangulation": a.triangulation, "checkpoint_periods": a.checkpoint_periods, "load_at_start": load, "runs": []}
     with tempfile.TemporaryDirectory() as tmp:
-        for interval in [int(v) for v in a.intervals.split(",")]:
-            for n in [int(v) for v in a.lengths.split(",")]:
+        for interval in a.intervals:
+            for n in a.lengths:
                 r = run(a.hyflume, os.path.join(tmp, f"l{n}_i{interval}"), n, a.periods, a.ppw, a.nz, interval,
                         a.steps_per_period, a.threads, a.solver, a.ranks, a.integrator, a.filter_interval,
                         a.triangulation, a.checkpoint_periods)

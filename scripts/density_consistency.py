@@ -18,11 +18,15 @@ resonant-sloshing tables of docs/theory.md, e.g.
 """
 import argparse
 import glob
-import json
 import os
+
+import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from refdata import fail, run_info  # noqa: E402
 
 
 def main():
@@ -30,16 +34,22 @@ def main():
     ap.add_argument("run")
     ap.add_argument("--snapshot", type=int, default=-1)
     a = ap.parse_args()
-    info = json.load(open(os.path.join(a.run, "run.json")))
+    if not os.path.isfile(os.path.join(a.run, "run.json")):
+        fail(f"'{a.run}' holds no run.json; allowed: the output folder of an SPH run")
+    info = run_info(a.run)
+    if "SPH" not in info.get("parameters", {}):
+        fail(f"'{a.run}' is not an SPH run (its solver: {info.get('solver', '?')}); allowed: an SPH run's folder")
     sph = info["parameters"]["SPH"]
     dp = float(sph["Particle spacing"])
     h = float(info["derived"]["smoothing_length"])
     rho0 = float(info["parameters"]["Physics"]["Density"])
     if sph.get("Kernel", "wendland_c2") != "wendland_c2":
         raise SystemExit("density_consistency.py: only the Wendland C2 kernel is implemented here")
-    snaps = sorted(glob.glob(os.path.join(a.run, "snapshots", "*.h5")))
+    snaps = sorted(glob.glob(os.path.join(a.run, "snapshots", "particles_*.h5")))
     if not snaps:
-        raise SystemExit(f"density_consistency.py: no snapshots in {a.run} (set Time/Snapshot interval)")
+        fail(f"no particle snapshots in {a.run}/snapshots (set Time/Snapshot interval)")
+    if not -len(snaps) <= a.snapshot < len(snaps):
+        fail(f"--snapshot {a.snapshot}; allowed: 0 to {len(snaps) - 1}, or negative from the last (-1)")
     with h5py.File(snaps[a.snapshot], "r") as f:
         pos, rho, kind = f["position"][()], f["density"][()], f["kind"][()]
         t = float(f.attrs["time"][0])

@@ -36,15 +36,10 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from refdata import read_csv  # noqa: E402
+from refdata import fail, read_csv, writable_folder  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 GLOBAL_COLUMNS = {"mass", "kinetic_energy", "potential_energy", "internal_energy", "damping_loss", "max_speed"}
-
-
-def fail(message, code=2):
-    print(f"ensemble.py: error: {message}", file=sys.stderr)
-    sys.exit(code)
 
 
 def resolved(hyflume, case, sets):
@@ -93,11 +88,14 @@ def main():
              "(the FNPT tank is deterministic to round-off)")
     c0 = float(values["SPH/Sound speed"])
     entry, base = ("SPH/Sound speed", c0) if c0 > 0 else ("SPH/Sound speed factor", float(values["SPH/Sound speed factor"]))
-    out = a.out or os.path.join("runs", "ensemble-" + values.get("Case/Name", "case"))
-    os.makedirs(out, exist_ok=True)
+    out = writable_folder(a.out or os.path.join("runs", "ensemble-" + values.get("Case/Name", "case")))
 
-    case_file = os.path.abspath(a.case) if os.path.exists(a.case) else a.case
-    digest = hashlib.sha256(open(a.case, "rb").read()).hexdigest() if os.path.exists(a.case) else a.case
+    # The stamp of a draw: the case file's contents (a bundled case's file, found as hyflume finds
+    # it) and the program's version, so that a run is reused only for the same case and program.
+    bundled = os.path.join(ROOT, "cases", a.case + ".prm")
+    case_file = os.path.abspath(a.case if os.path.isfile(a.case) else bundled)
+    digest = hashlib.sha256(open(case_file, "rb").read()).hexdigest() if os.path.isfile(case_file) else a.case
+    version = subprocess.run([a.hyflume, "--version"], capture_output=True, text=True).stdout.strip()
     names = [c.strip() for c in a.columns.split(",") if c.strip()]
 
     def check_columns(d):
@@ -116,14 +114,16 @@ def main():
         if a.t1 is not None:
             inside &= t <= a.t1
         if not inside.any():
-            fail(f"no probe rows between {a.t0} and {a.t1} s (the runs end at {t[-1]:.6g} s)")
+            fail(f"no probe rows between {a.t0 if a.t0 is not None else t[0]:g} and "
+                 f"{a.t1 if a.t1 is not None else t[-1]:g} s (the runs' probes span {t[0]:g} to {t[-1]:.6g} s)")
         return names or probe_columns
 
     runs, data = [], {}
     for k in range(a.runs):
         run_dir = os.path.join(out, f"run_{k}")
         value = f"{base * (1 + k * 1e-9):.15g}"
-        stamp = {"case": case_file, "case_sha256": digest, "sets": a.set, "entry": entry, "value": value}
+        stamp = {"case": case_file, "case_sha256": digest, "version": version, "sets": a.set, "entry": entry,
+                 "value": value}
         stamp_path = os.path.join(run_dir, "ensemble_stamp.json")
         info = None
         try:
@@ -131,7 +131,7 @@ def main():
                 same_draw = json.load(f) == stamp
             with open(os.path.join(run_dir, "run.json")) as f:
                 info = json.load(f)
-            if not same_draw or info.get("status") != "ok":
+            if not same_draw or info.get("status") != "ok" or not os.path.isfile(os.path.join(run_dir, "probes.csv")):
                 info = None
         except (OSError, ValueError):
             info = None

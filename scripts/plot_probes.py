@@ -25,24 +25,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from refdata import probes, refdata, run_info  # noqa: E402
+from refdata import fail, probes, refdata, run_info, warn, writable_folder  # noqa: E402
 
-BUILTIN = ("mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed")
+BUILTIN = ("mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed", "damping_loss")
 # the global columns of an FNPT run's probes.csv (after t, before the gauges and probes)
 FNPT_BUILTIN = ("volume", "kinetic_energy", "potential_energy", "paddle_x", "max_slope", "crest_ratio",
                 "sawtooth", "min_jacobian")
 FNPT_MONITOR = (("volume", "volume"), ("paddle_x", "paddle x [m]"), ("max_slope", "max slope"),
                 ("crest_ratio", "crest ratio"), ("sawtooth", "sawtooth"), ("min_jacobian", "min Jacobian"))
-PROG = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "plot_probes.py"
-
-
-def fail(msg):
-    print(f"{PROG}: error: {msg}", file=sys.stderr)
-    sys.exit(2)
-
-
-def warn(msg):
-    print(f"{PROG}: warning: {msg}", file=sys.stderr)
 
 
 def solver_of(info, d):
@@ -78,6 +68,10 @@ def plot_energy_sph(d, out):
     for c in terms:
         ax.plot(d["t"], d[c] - (d[c][0] if c == "potential_energy" else 0), label=c + (" - initial" if c == "potential_energy" else ""))
     ax.plot(d["t"], sum(d[c] for c in terms) - e0, "k", label="total - initial")
+    if "damping_loss" in d:
+        # what the damping zone removed: with it, the total is what a run without loss would keep
+        ax.plot(d["t"], -d["damping_loss"], ":", label="- damping_loss (removed by the damping zone)")
+        ax.plot(d["t"], sum(d[c] for c in terms) - e0 + d["damping_loss"], "k--", label="total - initial + damping_loss")
     save_energy(fig, ax, out)
 
 
@@ -200,8 +194,9 @@ def main():
         warn(f"cannot read run.json ({e}): no reference comparisons")
         info = {}
     solver = solver_of(info, d)
-    out = a.out or os.path.join(a.run_dir, "pictures")
-    os.makedirs(out, exist_ok=True)
+    out = writable_folder(a.out or os.path.join(a.run_dir, "pictures"))
+    if info.get("status") == "failed":
+        warn(f"the run stopped early ({info.get('message', '')}): the figures show it up to then")
     builtin = FNPT_BUILTIN if solver == "fnpt" else BUILTIN
     # a pressure probe's wetted fraction (Probes/Write wetted fraction) goes on its probe's panel
     named = [c for c in d if c != "t" and c not in builtin and not (c.endswith("_wet") and c[:-4] in d)]

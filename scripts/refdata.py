@@ -1,20 +1,95 @@
 """Readers for the reference data in ../shared/refdata (CSV files whose header lines start with '#'),
-for hyflume's own outputs (probes.csv, run.json) and for entries of the bundled case files."""
+for hyflume's own outputs (probes.csv, run.json) and for entries of the bundled case files; and
+what every script does with bad input: `fail` (a message naming what is wrong, exit code 2, no
+traceback), `warn`, and `writable_folder` (an output folder checked before anything is computed)."""
 import csv
 import json
 import os
+import sys
 
 import numpy as np
+
+
+def program():
+    return os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "hyflume script"
+
+
+def fail(msg, code=2):
+    """Stops the script with `msg` (what is wrong and what is allowed) and exit code 2."""
+    print(f"{program()}: error: {msg}", file=sys.stderr)
+    sys.exit(code)
+
+
+def warn(msg):
+    print(f"{program()}: warning: {msg}", file=sys.stderr)
+
+
+def hyflume_program(path):
+    """argparse type of a --hyflume option: an executable hyflume program (a usage error, exit
+    code 2, otherwise)."""
+    import argparse
+
+    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
+        raise argparse.ArgumentTypeError(f"no hyflume program at '{path}' (build it with scripts/test.sh or "
+                                         "scripts/run-main.sh, or give its path)")
+    return path
+
+
+def build_folder(path):
+    """argparse type of a --build option: a build folder holding app/hyflume."""
+    hyflume_program(os.path.join(path, "app", "hyflume"))
+    return path
+
+
+def positive_int_list(text):
+    """argparse type of a list such as '60,120,240': positive integers (a usage error otherwise,
+    before anything runs)."""
+    import argparse
+
+    try:
+        values = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        values = []
+    if not values or any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"'{text}'; allowed: positive integers separated by commas, e.g. 60,120")
+    return values
+
+
+def writable_folder(path):
+    """Creates the output folder `path` if needed and checks that files can be written there,
+    before a script computes anything (fail() otherwise)."""
+    if os.path.exists(path) and not os.path.isdir(path):
+        fail(f"the output folder '{path}' is a file; allowed: a folder (it is created if missing)")
+    try:
+        os.makedirs(path, exist_ok=True)
+        probe = os.path.join(path, f".hyflume-write-test-{os.getpid()}")
+        with open(probe, "w"):
+            pass
+        os.remove(probe)
+    except OSError as e:
+        fail(f"cannot write to the output folder '{path}': {e.strerror}")
+    return path
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFDATA = os.environ.get("HYFLUME_REFDATA", os.path.join(HERE, "..", "..", "shared", "refdata"))
 
 
 def read_csv(path):
-    """Returns a dict column name -> numpy array (NaN where a cell is empty), skipping '#' lines."""
-    with open(path) as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#") and line.strip())]
+    """Returns a dict column name -> numpy array (NaN where a cell is empty), skipping '#' lines.
+    A last row with fewer cells than the header (a run still writing, or killed mid-row) is
+    dropped with a warning; a missing or empty file is refused with fail()."""
+    try:
+        with open(path) as f:
+            rows = [r for r in csv.reader(line for line in f if not line.startswith("#") and line.strip())]
+    except OSError as e:
+        fail(f"cannot read '{path}': {e.strerror}")
+    if not rows:
+        fail(f"'{path}' is empty; allowed: a CSV file with a header line and rows of numbers")
     header, data = rows[0], rows[1:]
+    if data and len(data[-1]) < len(header):
+        warn(f"'{path}': its last row has {len(data[-1])} of {len(header)} cells (the run still writing, or "
+             "stopped mid-row): dropped")
+        data = data[:-1]
     cols = {}
     for k, name in enumerate(header):
         vals = []
@@ -32,7 +107,14 @@ def refdata(name):
 
 
 def probes(run_dir):
-    return read_csv(os.path.join(run_dir, "probes.csv"))
+    """probes.csv of a run folder; fail() if `run_dir` holds none (not a run's folder)."""
+    path = os.path.join(run_dir, "probes.csv")
+    if not os.path.isfile(path):
+        fail(f"'{run_dir}' holds no probes.csv; allowed: the output folder of a hyflume run (--out)")
+    d = read_csv(path)
+    if "t" not in d or len(d["t"]) == 0:
+        fail(f"'{path}' has no rows of probes (a run that stopped before its first row?)")
+    return d
 
 
 def probe_reading(d, name, reading="fluid", wet_fraction=0.0):

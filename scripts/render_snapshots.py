@@ -33,18 +33,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.tri as mtri  # noqa: E402
 import numpy as np  # noqa: E402
 
-PROG = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else "render_snapshots.py"
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from refdata import fail, warn, writable_folder  # noqa: E402
+
 PATTERNS = {"sph": "particles_*.h5", "fnpt": "fnpt_*.h5"}
 FNPT_EQUAL_ASPECT_MAX = 4.0  # width / height of the drawn region up to which FNPT plots are to scale
-
-
-def fail(msg):
-    print(f"{PROG}: error: {msg}", file=sys.stderr)
-    sys.exit(2)
-
-
-def warn(msg):
-    print(f"{PROG}: warning: {msg}", file=sys.stderr)
 
 
 def read_time(h):
@@ -210,13 +203,27 @@ def main():
     a = ap.parse_args()
     if not os.path.isdir(a.run_dir):
         fail(f"no run folder '{a.run_dir}'")
+    if not (np.isfinite(a.pmax) and a.pmax >= 0):
+        fail(f"--pmax {a.pmax}; allowed: a positive maximum of the colour scale, or 0 (from the data)")
+    if a.no_series and not a.times:
+        fail("--no-series leaves only the panel figure, which needs --times")
     kind, files = find_snapshots(a.run_dir)
+    # A snapshot that cannot be read (a run killed while writing it) is left out, with a warning.
+    readable = []
+    for f in files:
+        try:
+            snapshot_time(f)
+            readable.append(f)
+        except (OSError, KeyError, ValueError) as e:
+            warn(f"cannot read {f} ({e}): left out")
+    if not readable:
+        fail(f"none of the {len(files)} snapshots in {os.path.join(a.run_dir, 'snapshots')} can be read")
+    files = readable
     if a.field == "phi" and kind != "fnpt":
         fail("--field phi is for FNPT runs only (SPH snapshots have no velocity potential)")
     box = a.box
     suffix = "" if a.field == "pressure" else f"_{a.field}"
-    out = a.out or os.path.join(a.run_dir, "pictures")
-    os.makedirs(out, exist_ok=True)
+    out = writable_folder(a.out or os.path.join(a.run_dir, "pictures"))
     if kind == "sph":
         first = load(files[0])
         extent = np.ptp(first["position"][:, 0]) if box is None else box[1] - box[0]

@@ -36,7 +36,7 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
+from refdata import build_folder, case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
 
 G = 9.81
 A_MM = 0.05715  # Martin & Moyce column width [m]
@@ -229,7 +229,7 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
     ap.add_argument("--work", default=os.path.join(ROOT, "docs", "validation", "work"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "validation", "dambreak"))
     ap.add_argument("--quick", action="store_true")

@@ -28,6 +28,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from refdata import hyflume_program  # noqa: E402
 CASE = os.path.join(ROOT, "cases", "fnpt_bar.prm")
 REF = os.path.join(ROOT, "..", "shared", "refdata", "beji_battjes1993_submerged_bar_gauges_exp.csv")
 OUT = os.path.join(ROOT, "docs", "validation", "fnpt_bar")
@@ -67,7 +69,7 @@ def harmonics(t, y):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_bar"))
     ap.add_argument("--reuse", action="store_true", help="analyse the run already in --work")
     args = ap.parse_args()

@@ -24,6 +24,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import read_csv  # noqa: E402
+from refdata import hyflume_program  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_breaking.prm")
@@ -36,7 +37,7 @@ def depth(x):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_breaking"))
     args = ap.parse_args()
     os.makedirs(OUT, exist_ok=True)

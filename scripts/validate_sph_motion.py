@@ -34,7 +34,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
+from refdata import build_folder, case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
 from spectrum import amplitude_spectrum  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -871,7 +871,7 @@ CASES = {"standing_wave": standing, "sloshing_linear": sloshing, "sloshing_reson
 def main():
     global WORK, REPORTS, EXTRA_SETS
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--only", default=",".join(CASES))
     ap.add_argument("--analyse-only", action="store_true", help="only analyse finished runs")
@@ -893,6 +893,9 @@ def main():
     global ANALYSE_ONLY
     ANALYSE_ONLY = a.analyse_only
     os.makedirs(WORK, exist_ok=True)
+    unknown = [c for c in a.only.split(",") if c not in CASES]
+    if unknown:
+        ap.error(f"--only {','.join(unknown)}: no such case; allowed: {', '.join(CASES)}")
     for c in a.only.split(","):
         print("==", c, flush=True)
         try:

@@ -2,8 +2,9 @@
 # usage: pictures.sh HYFLUME SCRIPTS_DIR CASES_DIR
 # The post-processing scripts on a short run of each solver: render_snapshots.py (the particles of
 # an SPH run, the mesh fields of an FNPT run, a panel figure, --field speed) and plot_probes.py
-# (probes and energy; FNPT: monitor.png) write their PNGs; a bad --box and a missing folder are
-# refused with exit code 2 and a message, not a traceback.
+# (probes and energy; FNPT: monitor.png) write their PNGs; bad input (a bad --box, a missing
+# folder, ...) is refused with exit code 2 and a message, not a traceback; a run cut mid-row and
+# mid-snapshot is drawn up to the cut; spectrum.py takes a column with dry (nan) samples.
 set -u
 hyflume="$1"; scripts="$2"; cases="$3"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -27,4 +28,43 @@ py "$scripts/render_snapshots.py" "$work/sph" --box 0,1 > "$work/box.log" 2>&1; 
 [ $rc -eq 2 ] && grep -q "argument --box: expects" "$work/box.log" && ! grep -q Traceback "$work/box.log" || fail "a bad --box: exit $rc, $(cat "$work/box.log")"
 py "$scripts/plot_probes.py" "$work/none" > "$work/none.log" 2>&1; rc=$?
 [ $rc -eq 2 ] && ! grep -q Traceback "$work/none.log" || fail "a missing folder: exit $rc, $(cat "$work/none.log")"
+# More bad input, each refused with exit 2 and a message (no traceback): spectrum.py with a window
+# that ends before it starts, a column the run does not have, a folder that is no run's; an output
+# folder that is a file; render_snapshots.py with a negative --pmax, --no-series without --times.
+refused() { # what the message must say, then the script and its arguments
+  local expected="$1"; shift
+  py "$@" > "$work/refused.log" 2>&1; local rc=$?
+  [ $rc -eq 2 ] && grep -qF -- "$expected" "$work/refused.log" && ! grep -q Traceback "$work/refused.log" \
+    || fail "$*: exit $rc, $(cat "$work/refused.log")"
+}
+refused "is not before --to" "$scripts/spectrum.py" "$work/fnpt" x3h --from 2 --to 1
+refused "has no column nosuch; allowed:" "$scripts/spectrum.py" "$work/fnpt" nosuch
+refused "holds no probes.csv" "$scripts/spectrum.py" "$work/none" x3h
+refused "is a file" "$scripts/plot_probes.py" "$work/sph" --out "$work/sph/probes.csv"
+refused "allowed: a positive maximum" "$scripts/render_snapshots.py" "$work/sph" --pmax -3
+refused "needs --times" "$scripts/render_snapshots.py" "$work/sph" --no-series
+# A run killed mid-row and mid-snapshot: the cut row is dropped and the cut snapshot left out,
+# each with a warning; the pictures of the rest are drawn.
+cp -r "$work/sph" "$work/cut"
+printf '0.99,1' >> "$work/cut/probes.csv"
+last=$(ls "$work/cut/snapshots"/*.h5 | tail -1); head -c 4000 "$last" > "$work/x.h5" && mv "$work/x.h5" "$last"
+py "$scripts/plot_probes.py" "$work/cut" > "$work/cut-p.log" 2>&1 && grep -q "last row has 2 of" "$work/cut-p.log" \
+  || fail "plot_probes.py on a cut probes.csv: $(cat "$work/cut-p.log")"
+py "$scripts/render_snapshots.py" "$work/cut" > "$work/cut-r.log" 2>&1 && grep -q "left out" "$work/cut-r.log" \
+  || fail "render_snapshots.py with a cut snapshot: $(cat "$work/cut-r.log")"
+# spectrum.py of a column that is dry (nan) at first beside one that is not: one grid, both spectra.
+cp -r "$work/fnpt" "$work/dry"
+py - "$work/dry/probes.csv" <<'PY'
+import sys
+rows = open(sys.argv[1]).read().splitlines()
+head = rows[0].split(",")
+k = head.index("x3h")
+out = [",".join(head + ["dryfirst"])]
+for i, r in enumerate(rows[1:]):
+    c = r.split(",")
+    out.append(",".join(c + ["nan" if i < len(rows) // 3 else c[k]]))
+open(sys.argv[1], "w").write("\n".join(out) + "\n")
+PY
+py "$scripts/spectrum.py" "$work/dry" x3h dryfirst > "$work/sp.log" 2>&1 && grep -q "nan samples (dry)" "$work/sp.log" \
+  && [ "$(head -2 "$work/dry/spectrum.csv" | tail -1)" = "omega,x3h,dryfirst" ] || fail "spectrum.py with a dry column: $(cat "$work/sp.log")"
 echo "ok"
