@@ -714,47 +714,6 @@ void check_number_range(const std::string &path, const nlohmann::ordered_json &t
 std::string locate_refusal(const std::string &message, const std::string &case_path,
                            const std::vector<std::string> &sets)
 {
-  // "case file 'F', line N: ..." is located already (not a line of a CSV file the message quotes).
-  const std::string lead = "case file '";
-  if (message.rfind(lead, 0) == 0)
-    if (const auto q = message.find('\'', lead.size()); q != std::string::npos && message.compare(q, 8, "', line ") == 0)
-      return message;
-  // The entries the message is about: "entry 'E'" anywhere, and the list of "entries 'A' and 'B'".
-  std::vector<std::string> named;
-  for (std::size_t at = message.find("entry '"); at != std::string::npos; at = message.find("entry '", at + 1))
-    {
-      const auto close = message.find('\'', at + 7);
-      if (close != std::string::npos) named.push_back(message.substr(at + 7, close - at - 7));
-    }
-  if (const auto at = message.find("entries '"); at != std::string::npos)
-    for (std::size_t open = at + 8; open < message.size() && message[open] == '\'';)
-      {
-        const auto close = message.find('\'', open + 1);
-        if (close == std::string::npos) break;
-        named.push_back(message.substr(open + 1, close - open - 1));
-        // the next name follows ", '" or " and '"
-        if (message.compare(close + 1, 3, ", '") == 0) open = close + 3;
-        else if (message.compare(close + 1, 6, " and '") == 0) open = close + 6;
-        else break;
-      }
-  if (named.empty()) return message;
-  auto is_named = [&](const std::string &entry) { return std::find(named.begin(), named.end(), entry) != named.end(); };
-  // A value from --set: that is where it came from.
-  for (const std::string &text : sets)
-    {
-      Override o;
-      try
-        {
-          o = parse_override(text);
-        }
-      catch (const InputError &)
-        {
-          continue;
-        }
-      if (is_named(o.path) && message.find("--set '" + o.path) == std::string::npos)
-        return message + " (the value comes from --set '" + text + "')";
-    }
-  // Else the line of the case file (or of a file it includes) that sets it.
   std::map<std::string, std::pair<std::string, int>> set_where;
   try
     {
@@ -762,24 +721,80 @@ std::string locate_refusal(const std::string &message, const std::string &case_p
     }
   catch (const std::exception &)
     {
-      return message;
+      // a file whose text is refused: its message gives the line already
     }
-  std::vector<std::pair<std::string, std::pair<std::string, int>>> lines; // entry, (file, line)
+  // "case file 'F', line N: ..." is located already, F the case file or a file it includes (not
+  // a line of a CSV file the message quotes; a quote in F's name does not mislead this).
+  const std::string lead = "case file '";
+  auto located_in = [&](const std::string &file) { return message.rfind(lead + file + "', line ", 0) == 0; };
+  if (located_in(case_path)) return message;
+  for (const auto &[entry, at] : set_where)
+    if (located_in(at.first)) return message;
+  // The entries the message is about: "entry 'E'" anywhere, and the list of "entries 'A' and 'B'".
+  std::vector<std::string> named;
+  auto add = [&](const std::string &entry) {
+    if (std::find(named.begin(), named.end(), entry) == named.end()) named.push_back(entry);
+  };
+  for (std::size_t at = message.find("entry '"); at != std::string::npos; at = message.find("entry '", at + 1))
+    {
+      const auto close = message.find('\'', at + 7);
+      if (close != std::string::npos) add(message.substr(at + 7, close - at - 7));
+    }
+  if (const auto at = message.find("entries '"); at != std::string::npos)
+    for (std::size_t open = at + 8; open < message.size() && message[open] == '\'';)
+      {
+        const auto close = message.find('\'', open + 1);
+        if (close == std::string::npos) break;
+        add(message.substr(open + 1, close - open - 1));
+        // the next name follows ", '" or " and '"
+        if (message.compare(close + 1, 3, ", '") == 0) open = close + 3;
+        else if (message.compare(close + 1, 6, " and '") == 0) open = close + 6;
+        else break;
+      }
+  // Where each came from: the last --set of it (the one that counts), else the line that set it.
+  struct Source
+  {
+    std::string entry, set_text, file;
+    int line = 0;
+  };
+  std::vector<Source> sources;
   for (const std::string &entry : named)
-    if (const auto it = set_where.find(entry); it != set_where.end() && std::none_of(lines.begin(), lines.end(), [&](const auto &l) {
-          return l.first == entry;
-        }))
-      lines.emplace_back(entry, it->second);
-  if (lines.empty()) return message;
+    {
+      Source src{entry, "", "", 0};
+      for (auto it = sets.rbegin(); it != sets.rend() && src.set_text.empty(); ++it)
+        try
+          {
+            if (parse_override(*it).path == entry) src.set_text = *it;
+          }
+        catch (const InputError &)
+          {
+          }
+      if (src.set_text.empty())
+        {
+          const auto it = set_where.find(entry);
+          if (it == set_where.end()) continue; // a default value
+          src.file = it->second.first;
+          src.line = it->second.second;
+        }
+      if (!src.set_text.empty() && message.find("--set '" + entry) != std::string::npos) continue; // said already
+      sources.push_back(src);
+    }
+  if (sources.empty()) return message;
   const std::string prefix = lead + case_path + "': ";
-  if (named.size() == 1 && message.rfind(prefix, 0) == 0)
-    return lead + lines[0].second.first + "', line " + std::to_string(lines[0].second.second) + ": " +
-           message.substr(prefix.size());
+  if (named.size() == 1)
+    {
+      const Source &src = sources[0];
+      if (!src.set_text.empty()) return message + " (the value comes from --set '" + src.set_text + "')";
+      if (message.rfind(prefix, 0) == 0)
+        return lead + src.file + "', line " + std::to_string(src.line) + ": " + message.substr(prefix.size());
+    }
   std::string where;
-  for (const auto &[entry, at] : lines)
-    where += (where.empty() ? "'" : ", '") + entry + "' " +
-             (at.first == case_path ? "on line " : "in '" + at.first + "', line ") + std::to_string(at.second);
-  return message + " (set in the case file: " + where + ")";
+  for (const Source &src : sources)
+    where += (where.empty() ? "'" : ", '") + src.entry + "' " +
+             (!src.set_text.empty() ? "from --set '" + src.set_text + "'"
+              : src.file == case_path ? "on line " + std::to_string(src.line)
+                                      : "in '" + src.file + "', line " + std::to_string(src.line));
+  return message + " (set: " + where + ")";
 }
 
 Override parse_override(const std::string &text)

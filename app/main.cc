@@ -45,14 +45,13 @@ std::string cases_directory()
 std::string resolve_case(const std::string &arg)
 {
   std::error_code ec;
-  if (fs::exists(arg, ec) && !(fs::is_directory(arg, ec) && fs::path(arg).parent_path().empty() &&
-                               fs::exists(fs::path(cases_directory()) / (arg + ".prm"), ec)))
-    return arg;
-  if (!fs::path(arg).parent_path().empty()) // a path, not a name: no bundled case stands in for it
-    throw InputError("case file '" + arg + "' does not exist or is not a file");
+  const bool a_name = fs::path(arg).parent_path().empty();
   const std::string name = fs::path(arg).extension() == ".prm" ? fs::path(arg).stem().string() : arg;
   const fs::path bundled = fs::path(cases_directory()) / (name + ".prm");
-  if (fs::exists(bundled)) return bundled.string();
+  if (fs::exists(arg, ec) && !(fs::is_directory(arg, ec) && a_name && fs::exists(bundled, ec))) return arg;
+  if (!a_name) // a path, not a name: no bundled case stands in for it
+    throw InputError("case file '" + arg + "' does not exist or is not a file");
+  if (fs::exists(bundled, ec)) return bundled.string();
   std::vector<std::string> names;
   for (const auto &e : fs::directory_iterator(cases_directory(), ec))
     if (e.path().extension() == ".prm") names.push_back(e.path().stem().string());

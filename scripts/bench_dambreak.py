@@ -21,7 +21,7 @@ import tempfile
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import build_folder, positive_int_list, probes, run_info  # noqa: E402
+from refdata import positive_int_list, probes, run_hyflume, run_info  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -33,7 +33,7 @@ def run(build, out, h_over_dp, end, threads, extra=()):
            "--set", "Time/Snapshot interval=0", "--set", "Time/Probe interval=0.001"]
     for e in extra:
         cmd += ["--set", e]
-    subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    run_hyflume(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
     return run_info(out)
 
 
@@ -48,7 +48,7 @@ def p1_accuracy(out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--resolutions", default="60,120,240", type=positive_int_list)
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "performance", "dambreak.json"))
     ap.add_argument("--short", type=float, default=0.2, help="window of the 1-vs-2-thread runs [s]")

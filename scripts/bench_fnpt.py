@@ -36,7 +36,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from refdata import hyflume_program, positive_int_list  # noqa: E402
+from refdata import positive_int_list, run_hyflume  # noqa: E402
 CASE = os.path.join(ROOT, "cases", "fnpt_flume_regular.prm")
 G, D, OMEGA = 9.81, 1.0, 3.13
 T = 2 * math.pi / OMEGA
@@ -67,7 +67,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
     load0 = os.getloadavg()[0]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    run_hyflume(cmd, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
     load1 = os.getloadavg()[0]
     with open(os.path.join(out, "run.json")) as f:
         js = json.load(f)
@@ -90,7 +90,7 @@ def run(hyflume, out, n_lambda, periods, ppw, nz, interval, steps_per_period=50,
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--lengths", default="10,20,50,100", type=positive_int_list)
     ap.add_argument("--periods", type=float, default=5)
     ap.add_argument("--ppw", type=float, default=16)

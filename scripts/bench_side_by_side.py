@@ -22,6 +22,8 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from refdata import run_hyflume  # noqa: E402
 
 
 def one_run(binary, a, out, extra):
@@ -31,7 +33,7 @@ def one_run(binary, a, out, extra):
     for entry in extra:
         cmd += ["--set", entry]
     env = dict(os.environ, OMP_NUM_THREADS=str(a.threads))
-    subprocess.run(cmd, cwd=ROOT, env=env, check=True, stdout=subprocess.DEVNULL)
+    run_hyflume(cmd, cwd=ROOT, env=env, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "run.json")) as f:
         return json.load(f)
 

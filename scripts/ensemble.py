@@ -92,7 +92,8 @@ def main():
 
     # The stamp of a draw: the case file's contents (a bundled case's file, found as hyflume finds
     # it) and the program's version, so that a run is reused only for the same case and program.
-    bundled = os.path.join(ROOT, "cases", a.case + ".prm")
+    name = a.case[:-4] if a.case.endswith(".prm") else a.case
+    bundled = os.path.join(os.environ.get("HYFLUME_CASES_DIR", os.path.join(ROOT, "cases")), name + ".prm")
     case_file = os.path.abspath(a.case if os.path.isfile(a.case) else bundled)
     digest = hashlib.sha256(open(case_file, "rb").read()).hexdigest() if os.path.isfile(case_file) else a.case
     version = subprocess.run([a.hyflume, "--version"], capture_output=True, text=True).stdout.strip()

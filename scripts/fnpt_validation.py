@@ -9,7 +9,12 @@ import math
 import os
 import subprocess
 
+import sys
+
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from refdata import run_hyflume  # noqa: E402
 
 G = 9.81
 
@@ -44,7 +49,7 @@ def run_case(hyflume, case, out, sets, reuse=False, check=True):
     code = None
     if not (reuse and os.path.exists(os.path.join(out, "run.json"))):
         print("$", " ".join(cmd), flush=True)
-        code = subprocess.run(cmd, check=check, stdout=subprocess.DEVNULL).returncode
+        code = run_hyflume(cmd, check=check, stdout=subprocess.DEVNULL).returncode
     with open(os.path.join(out, "run.json")) as f:
         js = json.load(f)
     if not check:
@@ -57,7 +62,7 @@ def sloshing_reference(hyflume, length, depth, amplitude, omega, x, t_end, dt=0.
     cmd = [hyflume, "reference", "sloshing", "--length", str(length), "--depth", str(depth), "--amplitude",
            str(amplitude), "--omega", str(omega), "--modes", str(modes), "--x", str(x), "--t-end", str(t_end),
            "--dt", str(dt)]
-    return parse_csv(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    return parse_csv(run_hyflume(cmd, check=True, capture_output=True, text=True).stdout)
 
 
 def harmonics(t, y, omega, t0, t1, n_max=3):

@@ -24,21 +24,23 @@ def warn(msg):
     print(f"{program()}: warning: {msg}", file=sys.stderr)
 
 
-def hyflume_program(path):
-    """argparse type of a --hyflume option: an executable hyflume program (a usage error, exit
-    code 2, otherwise)."""
-    import argparse
+def run_hyflume(cmd, **kwargs):
+    """subprocess.run(cmd, **kwargs) of a command whose first word is the hyflume program (after
+    `mpirun` and its options, if any): fail() first if the program is not there, so that a script that
+    only analyses finished runs needs no build, and one that must run says so clearly."""
+    import subprocess
 
-    if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-        raise argparse.ArgumentTypeError(f"no hyflume program at '{path}' (build it with scripts/test.sh or "
-                                         "scripts/run-main.sh, or give its path)")
-    return path
-
-
-def build_folder(path):
-    """argparse type of a --build option: a build folder holding app/hyflume."""
-    hyflume_program(os.path.join(path, "app", "hyflume"))
-    return path
+    words = list(cmd)
+    if words and os.path.basename(words[0]) == "mpirun":  # its options, then the program
+        k = 1
+        while k < len(words) and words[k].startswith("-"):
+            k += 2 if words[k] in ("-np", "-n") else 1
+        words = words[k:]
+    program = words[0] if words else ""
+    if not (os.path.isfile(program) and os.access(program, os.X_OK)):
+        fail(f"no hyflume program at '{program}' (build it with scripts/test.sh or scripts/run-main.sh, "
+             "or give its path with --hyflume or --build)")
+    return subprocess.run(cmd, **kwargs)
 
 
 def positive_int_list(text):
@@ -77,14 +79,12 @@ REFDATA = os.environ.get("HYFLUME_REFDATA", os.path.join(HERE, "..", "..", "shar
 def read_csv(path):
     """Returns a dict column name -> numpy array (NaN where a cell is empty), skipping '#' lines.
     A last row with fewer cells than the header (a run still writing, or killed mid-row) is
-    dropped with a warning; a missing or empty file is refused with fail()."""
-    try:
-        with open(path) as f:
-            rows = [r for r in csv.reader(line for line in f if not line.startswith("#") and line.strip())]
-    except OSError as e:
-        fail(f"cannot read '{path}': {e.strerror}")
+    dropped with a warning. A file that cannot be read raises OSError, an empty one ValueError
+    (the caller decides: probes() refuses, plot_probes.py goes on without a reference)."""
+    with open(path) as f:
+        rows = [r for r in csv.reader(line for line in f if not line.startswith("#") and line.strip())]
     if not rows:
-        fail(f"'{path}' is empty; allowed: a CSV file with a header line and rows of numbers")
+        raise ValueError(f"'{path}' is empty")
     header, data = rows[0], rows[1:]
     if data and len(data[-1]) < len(header):
         warn(f"'{path}': its last row has {len(data[-1])} of {len(header)} cells (the run still writing, or "
@@ -111,7 +111,10 @@ def probes(run_dir):
     path = os.path.join(run_dir, "probes.csv")
     if not os.path.isfile(path):
         fail(f"'{run_dir}' holds no probes.csv; allowed: the output folder of a hyflume run (--out)")
-    d = read_csv(path)
+    try:
+        d = read_csv(path)
+    except (OSError, ValueError) as e:
+        fail(f"cannot read '{path}': {getattr(e, 'strerror', None) or e}; allowed: a run's probes.csv")
     if "t" not in d or len(d["t"]) == 0:
         fail(f"'{path}' has no rows of probes (a run that stopped before its first row?)")
     return d

@@ -36,7 +36,7 @@ import numpy as np  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import build_folder, case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
+from refdata import case_entry, probe_reading, probes, refdata, run_hyflume, run_info  # noqa: E402
 
 G = 9.81
 A_MM = 0.05715  # Martin & Moyce column width [m]
@@ -74,7 +74,7 @@ def run(build, case, out, sets, extra=()):
     if os.path.exists(os.path.join(out, "run.json")):
         os.remove(os.path.join(out, "run.json"))
     print("running:", " ".join(cmd), flush=True)
-    r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    r = run_hyflume(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     info = run_info(out)
     print(f"  {info['status']} in {time.time() - t0:.0f} s", flush=True)
     if info["status"] != "ok":
@@ -229,7 +229,7 @@ def zhou_ensemble(a, resolutions, zhou, zruns, exp1, exp_impact, exp_mean):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--work", default=os.path.join(ROOT, "docs", "validation", "work"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "validation", "dambreak"))
     ap.add_argument("--quick", action="store_true")

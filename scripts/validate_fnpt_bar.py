@@ -29,7 +29,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
-from refdata import hyflume_program  # noqa: E402
+from refdata import run_hyflume  # noqa: E402
 CASE = os.path.join(ROOT, "cases", "fnpt_bar.prm")
 REF = os.path.join(ROOT, "..", "shared", "refdata", "beji_battjes1993_submerged_bar_gauges_exp.csv")
 OUT = os.path.join(ROOT, "docs", "validation", "fnpt_bar")
@@ -69,7 +69,7 @@ def harmonics(t, y):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_bar"))
     ap.add_argument("--reuse", action="store_true", help="analyse the run already in --work")
     args = ap.parse_args()
@@ -78,7 +78,7 @@ def main():
     cmd = [args.hyflume, "run", CASE, "--out", out, "--set", "Time/Snapshot interval=0"]
     if not (args.reuse and os.path.exists(os.path.join(out, "run.json"))):
         print("$", " ".join(cmd))
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        run_hyflume(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(out, "run.json")) as f:
         js = json.load(f)
     head, rows = read_csv(os.path.join(out, "probes.csv"))

@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import read_csv  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+from refdata import run_hyflume  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_breaking.prm")
@@ -37,7 +37,7 @@ def depth(x):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_breaking"))
     args = ap.parse_args()
     os.makedirs(OUT, exist_ok=True)
@@ -49,7 +49,7 @@ def main():
         out = os.path.join(args.work, name)
         cmd = [args.hyflume, "run", CASE, "--out", out, "--set", "Time/Snapshot interval=0"] + sum([["--set", s] for s in sets], [])
         print("$", " ".join(cmd))
-        rc = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+        rc = run_hyflume(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
         with open(os.path.join(out, "run.json")) as f:
             js = json.load(f)
         with open(os.path.join(out, "log.txt")) as f:

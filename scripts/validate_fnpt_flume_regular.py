@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import harmonics, mansard_funke, run_case, wavenumber  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_flume_regular.prm")
@@ -65,7 +65,7 @@ def mansard_funke_split(probes, t0, t1):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_flume_regular"))
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()

@@ -29,7 +29,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import run_case, sloshing_reference  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_sloshing_linear.prm")
@@ -51,7 +51,7 @@ def reference(hyflume, a, x, dt=0.005):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_sloshing_linear"))
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()

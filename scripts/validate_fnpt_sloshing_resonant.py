@@ -28,7 +28,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import run_case, sloshing_reference  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_sloshing_resonant.prm")
@@ -63,7 +63,7 @@ def per_period(t, y):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_sloshing_resonant"))
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")
     args = ap.parse_args()

@@ -30,7 +30,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import run_case  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "cases", "fnpt_solitary.prm")
@@ -83,7 +83,7 @@ def analyse(p):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_solitary"))
     ap.add_argument("--skip-fine", action="store_true", help="skip the resolution check (about 4 minutes)")
     ap.add_argument("--reuse", action="store_true", help="analyse the runs already in --work")

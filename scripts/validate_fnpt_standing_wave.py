@@ -30,7 +30,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fnpt_validation import read_csv, run_case  # noqa: E402
-from refdata import hyflume_program  # noqa: E402
+
 from standing_wave_theory import StandingWaveExpansion, tadjbakhsh_keller_omega2  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -74,7 +74,7 @@ def elevation_formula(eps):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"), type=hyflume_program)
+    ap.add_argument("--hyflume", default=os.path.join(ROOT, "build", "app", "hyflume"))
     ap.add_argument("--work", default=os.path.join(ROOT, "runs", "validate_fnpt_standing_wave"))
     args = ap.parse_args()
     os.makedirs(OUT, exist_ok=True)

@@ -34,7 +34,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
-from refdata import build_folder, case_entry, probe_reading, probes, refdata, run_info  # noqa: E402
+from refdata import case_entry, probe_reading, probes, refdata, run_hyflume, run_info  # noqa: E402
 from spectrum import amplitude_spectrum  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -130,7 +130,7 @@ def run(build, name, threads):
         cmd += ["--set", s]
     print("running", " ".join(cmd), flush=True)
     with open(out + ".log", "w") as log:
-        subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, check=False)
+        run_hyflume(cmd, stdout=log, stderr=subprocess.STDOUT, check=False)
     return out
 
 
@@ -263,7 +263,7 @@ def standing(build, threads):
 def sloshing_reference(build, omega, x, t_end, a=0.05, L=2.0, d=1.0):
     cmd = [os.path.join(build, "app", "hyflume"), "reference", "sloshing", "--length", str(L), "--depth", str(d),
            "--amplitude", str(a), "--omega", str(omega), "--x", str(x), "--t-end", str(t_end), "--dt", "0.005"]
-    txt = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    txt = run_hyflume(cmd, capture_output=True, text=True, check=True).stdout
     rows = [r.split(",") for r in txt.strip().splitlines() if r and not r.startswith("#")]
     head = rows[0]
     data = np.array([[float(v) for v in r] for r in rows[1:]])
@@ -871,7 +871,7 @@ CASES = {"standing_wave": standing, "sloshing_linear": sloshing, "sloshing_reson
 def main():
     global WORK, REPORTS, EXTRA_SETS
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build"), type=build_folder)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--only", default=",".join(CASES))
     ap.add_argument("--analyse-only", action="store_true", help="only analyse finished runs")

@@ -46,12 +46,15 @@ refused "needs --times" "$scripts/render_snapshots.py" "$work/sph" --no-series
 # A run killed mid-row and mid-snapshot: the cut row is dropped and the cut snapshot left out,
 # each with a warning; the pictures of the rest are drawn.
 cp -r "$work/sph" "$work/cut"
+rm -rf "$work/cut/pictures"
 printf '0.99,1' >> "$work/cut/probes.csv"
 last=$(ls "$work/cut/snapshots"/*.h5 | tail -1); head -c 4000 "$last" > "$work/x.h5" && mv "$work/x.h5" "$last"
 py "$scripts/plot_probes.py" "$work/cut" > "$work/cut-p.log" 2>&1 && grep -q "last row has 2 of" "$work/cut-p.log" \
   || fail "plot_probes.py on a cut probes.csv: $(cat "$work/cut-p.log")"
 py "$scripts/render_snapshots.py" "$work/cut" > "$work/cut-r.log" 2>&1 && grep -q "left out" "$work/cut-r.log" \
   || fail "render_snapshots.py with a cut snapshot: $(cat "$work/cut-r.log")"
+[ -s "$work/cut/pictures/probes.png" ] && [ "$(ls "$work/cut/pictures"/snapshot_*.png | wc -l)" -eq "$(($(ls "$work/cut/snapshots" | wc -l) - 1))" ] \
+  || fail "the pictures of the cut run: $(ls "$work/cut/pictures")"
 # spectrum.py of a column that is dry (nan) at first beside one that is not: one grid, both spectra.
 cp -r "$work/fnpt" "$work/dry"
 py - "$work/dry/probes.csv" <<'PY'
@@ -66,5 +69,7 @@ for i, r in enumerate(rows[1:]):
 open(sys.argv[1], "w").write("\n".join(out) + "\n")
 PY
 py "$scripts/spectrum.py" "$work/dry" x3h dryfirst > "$work/sp.log" 2>&1 && grep -q "nan samples (dry)" "$work/sp.log" \
-  && [ "$(head -2 "$work/dry/spectrum.csv" | tail -1)" = "omega,x3h,dryfirst" ] || fail "spectrum.py with a dry column: $(cat "$work/sp.log")"
+  && [ "$(head -2 "$work/dry/spectrum.csv" | tail -1)" = "omega,x3h,dryfirst" ] \
+  && py -c "import numpy as np, sys; d = np.loadtxt(sys.argv[1], delimiter=',', comments='#', skiprows=2); assert np.isfinite(d).all() and d[:, 2].max() > 0" \
+       "$work/dry/spectrum.csv" || fail "spectrum.py with a dry column: $(cat "$work/sp.log")"
 echo "ok"

@@ -3,7 +3,7 @@
 # A refusal says where its value came from: the file and line that set the entry (also in a file
 # the case includes, also for refusals of the runners' set-up), or the --set that gave it; a value
 # set by two entries together (a tank motion's amplitude and frequency) names both and the line or
-# --set of each that the case file or the command line gave.
+# --set of each.
 set -u
 hyflume="$1"; cases="$2"
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
@@ -34,8 +34,12 @@ refused "case file '$work/fnpt.prm', line $line: entry 'FNPT/Time stepping/Time 
 sed 's/^  set Amplitude         = 0.05/  set Amplitude         = 1e6/' "$cases/sloshing_linear.prm" > "$work/slosh.prm"
 line=$(grep -n "set Amplitude         = 1e6" "$work/slosh.prm" | cut -d: -f1)
 refused "entries 'Tank motion/Amplitude' and 'Tank motion/Angular frequency' move the sinusoid tank motion at" check "$work/slosh.prm"
-grep -qF "(set in the case file: 'Tank motion/Amplitude' on line $line, 'Tank motion/Angular frequency' on line" "$work/out.log" \
+freq_line=$(grep -n "set Angular frequency" "$work/slosh.prm" | head -1 | cut -d: -f1)
+grep -qF "(set: 'Tank motion/Amplitude' on line $line, 'Tank motion/Angular frequency' on line $freq_line)" "$work/out.log" \
   || fail "the lines of the two entries are not given: $(cat "$work/out.log")"
-refused "(the value comes from --set 'Tank motion/Angular frequency=1e6')" check "$cases/sloshing_linear.prm" \
-  --set "Tank motion/Angular frequency=1e6"
+refused "(set: 'Tank motion/Amplitude' on line $line, 'Tank motion/Angular frequency' from --set 'Tank motion/Angular frequency=3')" \
+  check "$work/slosh.prm" --set "Tank motion/Angular frequency=3"
+# Of two --set of one entry the last counts, and is the one named.
+refused "(the value comes from --set 'Time/End time=1e-11')" check "$cases/hydrostatic.prm" --set "Time/End time=5" \
+  --set "Time/End time=1e-11"
 echo "ok"
