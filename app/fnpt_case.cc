@@ -7,7 +7,6 @@
 #include "fnpt/wavemaker.h"
 #include "waves/analytic_waves.h"
 #include "waves/dispersion.h"
-#include "waves/time_series.h"
 #include "waves/wavemaker.h"
 
 #include <deal.II/base/function_parser.h>
