@@ -48,6 +48,8 @@ def run_case(hyflume, case, out, sets, reuse=False, check=True):
     cmd = [hyflume, "run", case, "--out", out] + sum([["--set", s] for s in sets], [])
     code = None
     if not (reuse and os.path.exists(os.path.join(out, "run.json"))):
+        if reuse:
+            print(f"note: no finished run in {out} to reuse: running it", flush=True)
         print("$", " ".join(cmd), flush=True)
         code = run_hyflume(cmd, check=check, stdout=subprocess.DEVNULL).returncode
     with open(os.path.join(out, "run.json")) as f:

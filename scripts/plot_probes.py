@@ -48,6 +48,31 @@ def solver_of(info, d):
     return "fnpt" if ("volume" in d or "min_jacobian" in d) else "sph"
 
 
+def probe_units(info):
+    """Column name -> unit, from the probe entries of run.json's parameters: pressures in Pa,
+    gauges, fronts and run-up in m, forces in N/m (NAME_Fx, NAME_Fz), FNPT velocities in m/s
+    (NAME_u, NAME_w); {} when run.json has none."""
+    probes = info.get("parameters", {}).get("Probes", {})
+    units = {}
+
+    def names(entry, sep=";"):
+        text = str(probes.get(entry, ""))
+        items = [i for i in text.split(sep) if i.strip()]
+        return [i.split(":")[0].strip() for i in items] if sep == ";" else [i.strip() for i in items]
+
+    for n in names("Pressure") + names("Paddle pressure"):
+        units[n] = "Pa"
+    for n in names("Gauges") + names("Run-up"):
+        units[n] = "m"
+    for n in names("Fronts", ","):
+        units[n] = "m"
+    for n in names("Forces") + names("Paddle force", ","):
+        units[n + "_Fx"] = units[n + "_Fz"] = "N/m"
+    for n in names("Velocity"):
+        units[n + "_u"] = units[n + "_w"] = "m/s"
+    return units
+
+
 def save_energy(fig, ax, out):
     ax.set_xlabel("t [s]")
     ax.set_ylabel("energy per unit width [J/m]")
@@ -202,9 +227,10 @@ def main():
     named = [c for c in d if c != "t" and c not in builtin and not (c.endswith("_wet") and c[:-4] in d)]
     if named:
         fig, axes = plt.subplots(len(named), 1, figsize=(9, 2.2 * len(named)), sharex=True, squeeze=False)
+        units = probe_units(info)
         for ax, c in zip(axes[:, 0], named):
             ax.plot(d["t"], d[c], lw=0.8)
-            ax.set_ylabel(c)
+            ax.set_ylabel(f"{c} [{units[c]}]" if c in units else c)
             ax.grid(alpha=0.3)
             if c + "_wet" in d:
                 wet = ax.twinx()
