@@ -36,7 +36,7 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from refdata import fail, read_csv, writable_folder  # noqa: E402
+from refdata import fail, probe_columns, read_csv, writable_folder  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
 GLOBAL_COLUMNS = {"mass", "kinetic_energy", "potential_energy", "internal_energy", "damping_loss", "max_speed"}
@@ -98,6 +98,12 @@ def main():
     digest = hashlib.sha256(open(case_file, "rb").read()).hexdigest() if os.path.isfile(case_file) else a.case
     version = subprocess.run([a.hyflume, "--version"], capture_output=True, text=True).stdout.strip()
     names = [c.strip() for c in a.columns.split(",") if c.strip()]
+    # The columns the case's probes make, checked before the first run, not after it.
+    columns = set(probe_columns({k[len("Probes/"):]: v for k, v in values.items() if k.startswith("Probes/")}))
+    unknown = [c for c in names if c not in columns | GLOBAL_COLUMNS]
+    if unknown:
+        fail(f"--columns {', '.join(unknown)}: the case writes no such column; allowed: "
+             f"{', '.join(sorted(columns) + sorted(GLOBAL_COLUMNS))}")
 
     def check_columns(d):
         """The columns and the window against the first run's probes.csv (before the other runs)."""

@@ -25,7 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from refdata import fail, probes, refdata, run_info, warn, writable_folder  # noqa: E402
+from refdata import fail, probe_columns, probes, refdata, run_info, warn, writable_folder  # noqa: E402
 
 BUILTIN = ("mass", "kinetic_energy", "potential_energy", "internal_energy", "max_speed", "damping_loss")
 # the global columns of an FNPT run's probes.csv (after t, before the gauges and probes)
@@ -46,31 +46,6 @@ def solver_of(info, d):
     if "mass" in d or "internal_energy" in d:
         return "sph"
     return "fnpt" if ("volume" in d or "min_jacobian" in d) else "sph"
-
-
-def probe_units(info):
-    """Column name -> unit, from the probe entries of run.json's parameters: pressures in Pa,
-    gauges, fronts and run-up in m, forces in N/m (NAME_Fx, NAME_Fz), FNPT velocities in m/s
-    (NAME_u, NAME_w); {} when run.json has none."""
-    probes = info.get("parameters", {}).get("Probes", {})
-    units = {}
-
-    def names(entry, sep=";"):
-        text = str(probes.get(entry, ""))
-        items = [i for i in text.split(sep) if i.strip()]
-        return [i.split(":")[0].strip() for i in items] if sep == ";" else [i.strip() for i in items]
-
-    for n in names("Pressure") + names("Paddle pressure"):
-        units[n] = "Pa"
-    for n in names("Gauges") + names("Run-up"):
-        units[n] = "m"
-    for n in names("Fronts", ","):
-        units[n] = "m"
-    for n in names("Forces") + names("Paddle force", ","):
-        units[n + "_Fx"] = units[n + "_Fz"] = "N/m"
-    for n in names("Velocity"):
-        units[n + "_u"] = units[n + "_w"] = "m/s"
-    return units
 
 
 def save_energy(fig, ax, out):
@@ -227,7 +202,7 @@ def main():
     named = [c for c in d if c != "t" and c not in builtin and not (c.endswith("_wet") and c[:-4] in d)]
     if named:
         fig, axes = plt.subplots(len(named), 1, figsize=(9, 2.2 * len(named)), sharex=True, squeeze=False)
-        units = probe_units(info)
+        units = probe_columns(info.get("parameters", {}).get("Probes", {}))
         for ax, c in zip(axes[:, 0], named):
             ax.plot(d["t"], d[c], lw=0.8)
             ax.set_ylabel(f"{c} [{units[c]}]" if c in units else c)

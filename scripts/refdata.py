@@ -76,6 +76,33 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REFDATA = os.environ.get("HYFLUME_REFDATA", os.path.join(HERE, "..", "..", "shared", "refdata"))
 
 
+def probe_columns(probes):
+    """The probes.csv columns that a case's Probes section makes, as column -> unit: pressures in
+    Pa (NAME_wet, the wetted fraction, with Write wetted fraction), gauges, fronts and run-up in
+    m, forces in N/m (NAME_Fx, NAME_Fz), FNPT velocities in m/s (NAME_u, NAME_w). `probes`: the
+    section's entries, name -> value (run.json "parameters" -> "Probes")."""
+    def names(entry, sep=";"):
+        text = str(probes.get(entry, "")).strip()
+        if text in ('""', "''"):  # `hyflume check` prints an empty value so
+            text = ""
+        items = [i for i in text.split(sep) if i.strip()]
+        return [i.split(":")[0].strip() for i in items] if sep == ";" else [i.strip() for i in items]
+
+    units = {}
+    wetted = str(probes.get("Write wetted fraction", "false")).lower() == "true"
+    for n in names("Pressure") + names("Paddle pressure"):
+        units[n] = "Pa"
+        if wetted:
+            units[n + "_wet"] = "-"
+    for n in names("Gauges") + names("Run-up") + names("Fronts", ","):
+        units[n] = "m"
+    for n in names("Forces") + names("Paddle force", ","):
+        units[n + "_Fx"] = units[n + "_Fz"] = "N/m"
+    for n in names("Velocity"):
+        units[n + "_u"] = units[n + "_w"] = "m/s"
+    return units
+
+
 def read_csv(path):
     """Returns a dict column name -> numpy array (NaN where a cell is empty), skipping '#' lines.
     A last row with fewer cells than the header (a run still writing, or killed mid-row) is

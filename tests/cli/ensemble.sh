@@ -32,4 +32,8 @@ ens fnpt_flume_regular --runs 2 --out "$work/f" > "$work/log3" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "an ensemble is for SPH runs" "$work/log3" || fail "an FNPT case: exit $rc, $(cat "$work/log3")"
 ens "$cases/tiny_dambreak.prm" --runs 2 --out "$work/e" --from 5 > "$work/log4" 2>&1; rc=$?
 [ $rc -eq 2 ] && grep -q "no probe rows" "$work/log4" || fail "an empty window: exit $rc, $(cat "$work/log4")"
+# A column the case does not write is refused before any run.
+ens "$cases/tiny_dambreak.prm" --runs 2 --out "$work/g" --columns P1,P9 > "$work/log5" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "the case writes no such column" "$work/log5" && [ ! -e "$work/g/run_0" ] \
+  || fail "an unknown column: exit $rc, $(cat "$work/log5")"
 echo "ok"
