@@ -75,14 +75,8 @@ constexpr const char *steps_header =
 SnapshotLayout field_layout()
 {
   using N = SnapshotLayout::Number;
-  SnapshotLayout l;
-  l.file_prefix = "fnpt_";
-  l.index_name = "fields.xdmf";
-  l.grid_name = "fnpt";
-  l.points = "nodes";
-  l.quadrilaterals = true;
-  l.fields = {{"phi", N::float64, 1}, {"phi_t", N::float64, 1}, {"velocity", N::float64, 3}, {"pressure", N::float64, 1}};
-  return l;
+  return {"fnpt_", "fields.xdmf", "fnpt", "nodes", true,
+          {{"phi", N::float64, 1}, {"phi_t", N::float64, 1}, {"velocity", N::float64, 3}, {"pressure", N::float64, 1}}};
 }
 
 /// Writes the tank's fields (on a distributed mesh every rank takes part; rank 0 writes).

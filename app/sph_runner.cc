@@ -27,14 +27,9 @@ namespace {
 SnapshotLayout particle_layout()
 {
   using N = SnapshotLayout::Number;
-  SnapshotLayout l;
-  l.file_prefix = "particles_";
-  l.index_name = "particles.xdmf";
-  l.grid_name = "particles";
-  l.points = "position";
-  l.fields = {{"velocity", N::float64, 3}, {"pressure", N::float64, 1}, {"density", N::float64, 1},
-              {"kind", N::int32, 1}, {"id", N::uint32, 1}};
-  return l;
+  return {"particles_", "particles.xdmf", "particles", "position", false,
+          {{"velocity", N::float64, 3}, {"pressure", N::float64, 1}, {"density", N::float64, 1}, {"kind", N::int32, 1},
+           {"id", N::uint32, 1}}};
 }
 
 void write_snapshot(SnapshotWriter &writer, const sph::Simulation &sim)
